@@ -1,7 +1,10 @@
-// The bouncing ball (the paper's Example 1) integrated by Moreau's scheme, compared with its
-// exact solution.
+// The bouncing ball (the paper's Example 1) integrated by Moreau's scheme or an RK–Moreau
+// hybrid, compared with its exact solution.
 //
-//   bouncing_ball [--integrator moreau|moreau-projected] [--theta θ] [--gamma γ] [--h H] [--T T]
+//   bouncing_ball [--integrator moreau|moreau-projected|rk-moreau|he-rk-moreau]
+//                 [--tableau radau3|radau5|lobatto2|lobatto4|lobatto6   (rk-moreau)
+//                           |euler|heun|kutta3|rk4|dopri5]              (he-rk-moreau)
+//                 [--C C] [--theta θ] [--gamma γ] [--h H] [--T T]
 //                 [--rho ρ] [--q0 Q] [--v0 V] [--f F] [--csv FILE]
 //
 // Prints one summary line: steps, work, wall time, errors of q and v against the exact solution.

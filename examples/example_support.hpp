@@ -2,6 +2,7 @@
 // Shared command line and run loop of the 1-DOF academic examples (bouncing_ball,
 // linear_oscillator). Not part of the library: the examples' own helper.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -52,12 +53,61 @@ struct run_options {
   double h = 1.0 / 1024;
   double T = 5.0;
   std::string csv;
+  std::string tableau;  ///< RK–Moreau hybrids: empty for the default (radau5, rk4)
+  double C = 1.0;       ///< RK–Moreau hybrids: window constant, window length <= C h^(p+1)
 };
 
+/// Tableaux of each RK–Moreau integrator, by their command-line names.
+inline const std::vector<std::string>& implicit_tableaux() {
+  static const std::vector<std::string> names = {"radau3", "radau5", "lobatto2", "lobatto4",
+                                                 "lobatto6"};
+  return names;
+}
+inline const std::vector<std::string>& explicit_tableaux() {
+  static const std::vector<std::string> names = {"euler", "heun", "kutta3", "rk4", "dopri5"};
+  return names;
+}
+
+inline bool is_rk(const run_options& o) {
+  return o.integrator == "rk-moreau" || o.integrator == "he-rk-moreau";
+}
+
+// After parsing: a --tableau must belong to the chosen integrator (CLI11 reports the
+// ValidationError like any bad value: the parse fails and the example exits 2).
+inline void check_tableau(run_options& o) {
+  const auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& n : v) s += (s.empty() ? "" : "|") + n;
+    return s;
+  };
+  if (!is_rk(o)) {
+    if (!o.tableau.empty()) {
+      throw CLI::ValidationError("--tableau", o.tableau +
+                                                  ": only for --integrator rk-moreau "
+                                                  "or he-rk-moreau");
+    }
+    return;
+  }
+  const auto& names = o.integrator == "rk-moreau" ? implicit_tableaux() : explicit_tableaux();
+  if (o.tableau.empty()) o.tableau = o.integrator == "rk-moreau" ? "radau5" : "rk4";
+  if (std::find(names.begin(), names.end(), o.tableau) == names.end()) {
+    throw CLI::ValidationError(
+        "--tableau", o.tableau + ": not a tableau of " + o.integrator + " (" + join(names) + ")");
+  }
+}
+
 inline void add_run_options(CLI::App& app, run_options& o) {
-  app.add_option("--integrator", o.integrator, "moreau | moreau-projected")
-      ->check(CLI::IsMember({"moreau", "moreau-projected"}))
+  app.add_option("--integrator", o.integrator,
+                 "moreau | moreau-projected | rk-moreau | he-rk-moreau")
+      ->check(CLI::IsMember({"moreau", "moreau-projected", "rk-moreau", "he-rk-moreau"}))
       ->capture_default_str();
+  app.add_option("--tableau", o.tableau,
+                 "RK tableau: rk-moreau radau3|radau5|lobatto2|lobatto4|lobatto6 (default "
+                 "radau5), he-rk-moreau euler|heun|kutta3|rk4|dopri5 (default rk4)");
+  app.add_option("--C", o.C, "RK-Moreau window constant: windows <= C h^(p+1), > 0")
+      ->check(positive())
+      ->capture_default_str();
+  app.parse_complete_callback([&o] { check_tableau(o); });
   app.add_option("--theta", o.theta, "theta of the theta-method, in [0, 1]")
       ->check(unit_interval())
       ->capture_default_str();
@@ -84,9 +134,35 @@ inline int parse(CLI::App& app, int argc, char** argv) {
   return -1;
 }
 
+/// Calls `f(stepper)` with the RK–Moreau stepper of `o` (integrator and tableau).
+template <class Model, class F>
+void with_rk_stepper(const Model& model, const run_options& o, F&& f) {
+  nsts::rk_moreau_parameters p;
+  p.C = o.C;
+  const auto use = [&](auto stepper) { f(stepper); };
+  if (o.integrator == "rk-moreau") {
+    if (o.tableau == "radau3") use(nsts::rk_moreau<Model, nsts::radau_iia_3>(model, p));
+    if (o.tableau == "radau5") use(nsts::rk_moreau<Model, nsts::radau_iia_5>(model, p));
+    if (o.tableau == "lobatto2") use(nsts::rk_moreau<Model, nsts::lobatto_iiia_2>(model, p));
+    if (o.tableau == "lobatto4") use(nsts::rk_moreau<Model, nsts::lobatto_iiia_4>(model, p));
+    if (o.tableau == "lobatto6") use(nsts::rk_moreau<Model, nsts::lobatto_iiia_6>(model, p));
+  } else {
+    using nsts::half_explicit_rk_moreau;
+    if (o.tableau == "euler") use(half_explicit_rk_moreau<Model, nsts::explicit_euler>(model, p));
+    if (o.tableau == "heun") use(half_explicit_rk_moreau<Model, nsts::heun>(model, p));
+    if (o.tableau == "kutta3") use(half_explicit_rk_moreau<Model, nsts::kutta3>(model, p));
+    if (o.tableau == "rk4") use(half_explicit_rk_moreau<Model, nsts::classical_rk4>(model, p));
+    if (o.tableau == "dopri5") {
+      use(half_explicit_rk_moreau<Model, nsts::dormand_prince_5>(model, p));
+    }
+  }
+}
+
 /// Integrates the scene with the chosen integrator, writes the CSV if asked, and prints one
 /// summary line of key=value pairs: work, wall time, and the errors against the exact solution
-/// (L1 and uniform norms of q and v on the grid, Hausdorff distance of q's graphs). Exit status
+/// (L1 and uniform norms of q and v on the grid, Hausdorff distance of q's graphs). The
+/// RK–Moreau integrators add `tableau=`, `C=` after the integrator and their counters
+/// (rk_steps, rejected_steps, event_location_steps, critical_windows) at the end. Exit status
 /// 0 on success, 1 when the integration reported a numerical failure.
 template <class Model, class Exact>
 int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_options& o) {
@@ -115,11 +191,14 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
   if (o.integrator == "moreau") {
     nsts::moreau_jean<Model> stepper(model, p);
     integrate(stepper);
-  } else {
+  } else if (o.integrator == "moreau-projected") {
     nsts::moreau_jean_projected<Model> stepper(model, p);
     integrate(stepper);
+  } else {
+    with_rk_stepper(model, o, integrate);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // A run that failed on its first step has no grid to measure: its errors print as nan.
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -127,13 +206,25 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
   if (traj.size() >= 2) {
     e = nsts::measure_errors(traj.times(), traj.q(), traj.v(), exact, std::min(o.h, 1e-3) / 8);
   }
+  std::string rk_head, rk_tail;
+  if (is_rk(o)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, " tableau=%s C=%.17g", o.tableau.c_str(), o.C);
+    rk_head = buf;
+    std::snprintf(buf, sizeof buf,
+                  " rk_steps=%ld rejected_steps=%ld event_location_steps=%ld critical_windows=%ld",
+                  res.work.rk_steps, res.work.rejected_steps, res.work.event_location_steps,
+                  res.work.critical_windows);
+    rk_tail = buf;
+  }
   std::printf(
-      "integrator=%s theta=%.17g gamma=%.17g h=%.17g T=%.17g status=%s steps=%ld "
+      "integrator=%s%s theta=%.17g gamma=%.17g h=%.17g T=%.17g status=%s steps=%ld "
       "force_evaluations=%ld lcp_solves=%ld newton_iterations=%ld wall_s=%.6g "
-      "err_q_L1=%.6e err_q_inf=%.6e err_v_L1=%.6e err_v_inf=%.6e err_q_hausdorff=%.6e\n",
-      o.integrator.c_str(), o.theta, o.gamma, o.h, o.T, nsts::to_string(res.status), res.steps,
-      res.work.force_evaluations, res.work.lcp_solves, res.work.newton_iterations, wall,
-      e.q_L1, e.q_uniform, e.v_L1, e.v_uniform, e.q_hausdorff);
+      "err_q_L1=%.6e err_q_inf=%.6e err_v_L1=%.6e err_v_inf=%.6e err_q_hausdorff=%.6e%s\n",
+      o.integrator.c_str(), rk_head.c_str(), o.theta, o.gamma, o.h, o.T,
+      nsts::to_string(res.status), res.steps, res.work.force_evaluations, res.work.lcp_solves,
+      res.work.newton_iterations, wall, e.q_L1, e.q_uniform, e.v_L1, e.v_uniform, e.q_hausdorff,
+      rk_tail.c_str());
   if (!res.ok()) {
     std::fprintf(stderr, "integration stopped at t = %.17g: %s\n", res.t,
                  nsts::to_string(res.status));

@@ -53,3 +53,16 @@ nsts_example_test(lcp_solve_nonsquare lcp_solve 2 "non-square 3 x 2" ${_lcp_dir}
 nsts_example_test(lcp_solve_missing lcp_solve 2 "cannot be opened" ${_lcp_dir}/none.lcp)
 nsts_example_test(lcp_solve_omega lcp_solve 2 "--omega = 1.5 applies to --solver pgs only"
                   --omega 1.5 ${_lcp_dir}/spd.lcp)
+
+# The RK–Moreau hybrids: a run of each, and a tableau that does not belong to the integrator.
+nsts_example_test(ball_rk_moreau bouncing_ball 0
+                  "integrator=rk-moreau tableau=radau5 C=1 .*status=success steps=80 .*critical_windows="
+                  --integrator rk-moreau --tableau radau5 --h 0.0625)
+nsts_example_test(oscillator_he_rk_moreau linear_oscillator 0
+                  "integrator=he-rk-moreau tableau=rk4 C=0.5 .*status=success .*err_q_inf=[0-9.]+e-0[6-9]"
+                  --integrator he-rk-moreau --tableau rk4 --C 0.5 --h 0.03125 --f -1)
+nsts_example_test(ball_bad_tableau bouncing_ball 2 "--tableau.*rk4.*radau3"
+                  --integrator rk-moreau --tableau rk4)
+nsts_example_test(oscillator_tableau_without_rk linear_oscillator 2 "--tableau.*radau5"
+                  --tableau radau5)
+nsts_example_test(ball_bad_window_constant bouncing_ball 2 "--C.*0" --integrator rk-moreau --C 0)

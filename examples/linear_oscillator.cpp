@@ -1,7 +1,10 @@
-// The impacting linear oscillator (the paper's Example 2) integrated by Moreau's scheme,
-// compared with its exact solution.
+// The impacting linear oscillator (the paper's Example 2) integrated by Moreau's scheme or an
+// RK–Moreau hybrid, compared with its exact solution.
 //
-//   linear_oscillator [--integrator moreau|moreau-projected] [--theta θ] [--gamma γ] [--h H]
+//   linear_oscillator [--integrator moreau|moreau-projected|rk-moreau|he-rk-moreau]
+//                     [--tableau radau3|radau5|lobatto2|lobatto4|lobatto6   (rk-moreau)
+//                               |euler|heun|kutta3|rk4|dopri5]              (he-rk-moreau)
+//                     [--C C (window constant)] [--theta θ] [--gamma γ] [--h H]
 //                     [--T T] [--m M] [--c C] [--k K] [--f F] [--rho ρ] [--q0 Q] [--v0 V]
 //                     [--csv FILE]
 //

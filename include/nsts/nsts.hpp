@@ -27,8 +27,11 @@
 #include <nsts/lcp/lcp_result.hpp>
 #include <nsts/lcp/scalar_lcp.hpp>
 
+#include <nsts/integrators/half_explicit_rk_moreau.hpp>
 #include <nsts/integrators/moreau_jean.hpp>
 #include <nsts/integrators/moreau_jean_projected.hpp>
+#include <nsts/integrators/rk_moreau.hpp>
+#include <nsts/integrators/tableaux.hpp>
 
 #include <nsts/integrate/integrate_const.hpp>
 #include <nsts/integrate/observers.hpp>

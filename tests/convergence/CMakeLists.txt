@@ -1,2 +1,3 @@
 nsts_add_test(convergence_moreau_order_test LABEL convergence SOURCES moreau_order_test.cpp)
 nsts_add_test(convergence_pendulum_wall_test LABEL convergence SOURCES pendulum_wall_test.cpp)
+nsts_add_test(convergence_rk_moreau_order_test LABEL convergence SOURCES rk_moreau_order_test.cpp)

@@ -1,0 +1,470 @@
+#pragma once
+/// @file
+/// Algorithm 1 of Acary (2012) — event capturing with critical windows — shared by rk_moreau
+/// (fully implicit stages) and half_explicit_rk_moreau (explicit stages).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nsts/core/errors.hpp>
+#include <nsts/core/state.hpp>
+#include <nsts/core/status.hpp>
+#include <nsts/integrators/detail/rk_model_ops.hpp>
+#include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/integrators/detail/rk_stages.hpp>
+#include <utility>
+
+namespace nsts {
+
+/// A critical window `[start, end]` crossed by a Moreau step (NaN before the first one).
+struct rk_window {
+  double start = std::numeric_limits<double>::quiet_NaN();
+  double end = std::numeric_limits<double>::quiet_NaN();
+};
+
+namespace detail {
+
+/// First root in (0, T) of the cubic Hermite interpolant of values p0 ≥ 0, p1 < 0 and slopes
+/// d0, d1 at 0 and T (no model evaluation: the initial guess of the event location).
+inline double hermite_root(double p0, double d0, double p1, double d1, double T) {
+  const auto value = [&](double s) {
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * T * d0 + (-2 * s3 + 3 * s2) * p1 +
+           (s3 - s2) * T * d1;
+  };
+  constexpr int n = 32;
+  double a = 0.0;
+  for (int i = 1; i <= n; ++i) {
+    double b = static_cast<double>(i) / n;
+    if (value(b) < 0.0) {
+      for (int it = 0; it < 60; ++it) {
+        const double m = 0.5 * (a + b);
+        (value(m) < 0.0 ? b : a) = m;
+      }
+      return T * 0.5 * (a + b);
+    }
+    a = b;
+  }
+  return T * p0 / (p0 - p1);
+}
+
+/// The event-capturing stepper (see rk_moreau for the scheme and its documentation). The RK
+/// step itself is the derived class's `integrate_stages` (one virtual call per RK step), so this
+/// class is instantiated once per model, not once per model and tableau.
+template <class Model, class Backend>
+class rk_event_stepper {
+ public:
+  static constexpr int N = Model::dofs_at_compile_time;
+  static constexpr int M = Model::contacts_at_compile_time;
+  using model_type = Model;
+  using backend_type = Backend;
+  using state_type = state<N>;
+  using vector_type = vector<N>;
+  using contact_vector = vector<M>;
+  /// Per-contact flags (closed contacts).
+  using contact_mask = Eigen::Array<bool, M, 1>;
+
+  rk_event_stepper(Model model, const rk_moreau_parameters& p, Backend backend, int order,
+                   bool needs_start_acceleration)
+      : ops_(std::move(model), std::move(backend)),
+        p_(p),
+        order_(order),
+        needs_start_acceleration_(needs_start_acceleration) {
+    validate(p_);
+    const Eigen::Index m = ops_.contacts();
+    closed_.setConstant(m, false);
+    multiplier_.setZero(m);
+    lambda_scale_.setZero(m);
+    impulse_.setZero(m);
+  }
+
+  const Model& model() const noexcept { return ops_.model(); }
+  const rk_moreau_parameters& parameters() const noexcept { return p_; }
+  /// Closed contacts at the end of the last successful step.
+  const contact_mask& closed_contacts() const noexcept { return closed_; }
+  /// Multipliers λ of the closed contacts at the end of the last successful step (the
+  /// acceleration-level problem on the closed set; zero on open contacts).
+  const contact_vector& multiplier() const noexcept { return multiplier_; }
+  /// Sum of the impulses P of the critical windows of the last successful step.
+  const contact_vector& impulse() const noexcept { return impulse_; }
+  /// The last critical window crossed (any step).
+  rk_window last_window() const noexcept { return last_window_; }
+
+  /// Advances `x` by `h` (x.t += h on success; x, and the stepper's contact set, untouched on
+  /// failure). Throws nsts::invalid_argument on h ≤ 0, sizes, a non-finite state.
+  step_result step(state_type& x, double h) {
+    check_input(x, h);
+    step_result r;
+    work_counters& w = r.work;
+    const double t_end = x.t + h;
+    const double wbase = p_.C * std::pow(h, order_ + 1);
+    state_type cur = x;
+    contact_mask I;
+    contact_vector lam, lam_scale;
+    if (set_valid_ && cur.q.size() == last_q_.size() && cur.q == last_q_ && cur.v == last_v_ &&
+        std::abs(cur.t - last_t_) <= 64.0 * eps * std::max(1.0, std::abs(cur.t))) {
+      I = closed_;
+      lam = multiplier_;
+      lam_scale = lambda_scale_;
+    } else {
+      r.status = ops_.classify(cur, width(wbase, cur.t), p_, I, lam, lam_scale, w);
+      if (!r.ok()) return r;
+    }
+    contact_vector impulse = contact_vector::Zero(ops_.contacts());
+    rk_window last = last_window_;
+    int windows = 0;
+    for (;;) {
+      const double tau = t_end - cur.t;
+      if (!(tau > 0.0)) break;
+      const double wk = width(wbase, cur.t);
+      const index_list idx = ops_type::indices(I);
+      const contact_vector g = ops_.gap(cur.q);
+      const contact_vector U = ops_.local_velocity(cur.q, cur.v);
+      contact_vector level = g.cwiseMin(0.0);
+      const contact_vector lam_eps = (64.0 * eps) * lam_scale;
+      contact_mask E = (!I) && (g.array() <= 0.0) && (U.array() < 0.0);
+      state_type xa;
+      double t_b = 0.0;
+      if (E.any()) {
+        // An open contact on or below its level and approaching: the event is now.
+        xa = cur;
+        t_b = cur.t + std::min(wk, tau);
+      } else {
+        rk_step_output<ops_type> out;
+        r.status = integrate(cur, idx, I, tau, out, w);
+        if (!r.ok()) return r;
+        const contact_vector phi = event_values(out, idx, level, lam_eps);
+        if (!(phi.array() < 0.0).any()) {
+          cur.t = t_end;
+          cur.q = out.q;
+          cur.v = out.v;
+          lam.setZero();
+          for (Eigen::Index k = 0; k < idx.size(); ++k) lam(idx(k)) = out.end.lambda(k);
+          if constexpr (!Model::constraints_type::is_linear) {
+            r.status = ops_.project(cur.q, cur.v, idx, p_);
+            if (!r.ok()) return r;
+          }
+          if (out.has_end_acceleration) remember(cur, I, out.end);
+          break;
+        }
+        ++w.rejected_steps;
+        double tau_lo = 0.0, tau_hi = tau;
+        r.status = locate(cur, idx, I, level, lam, lam_eps, out, phi, wk, xa, tau_lo, tau_hi, E, w);
+        if (!r.ok()) return r;
+        t_b = cur.t + tau_hi;
+      }
+      const double wmin = width(0.0, cur.t);
+      if (t_end - t_b < wmin) t_b = t_end;
+      if (!(t_b - xa.t > 0.0)) t_b = std::min(t_end, xa.t + wmin);
+      state_type xb;
+      contact_vector P;
+      r.status = window(xa, t_b, I || E, xb, P, w);
+      if (!r.ok()) return r;
+      impulse += P;
+      last = rk_window{xa.t, t_b};
+      cur = xb;
+      r.status = ops_.classify(cur, width(wbase, cur.t), p_, I, lam, lam_scale, w);
+      if (!r.ok()) return r;
+      if (++windows >= p_.max_windows_per_step && cur.t < t_end) {
+        // Event cap: the rest of the step in one Moreau step (order 1 there), reported.
+        r.status = window(cur, t_end, I, xb, P, w);
+        if (!r.ok()) return r;
+        --w.critical_windows;
+        ++w.moreau_fallbacks;
+        impulse += P;
+        cur = xb;
+        r.status = ops_.classify(cur, width(wbase, cur.t), p_, I, lam, lam_scale, w);
+        if (!r.ok()) return r;
+        break;
+      }
+    }
+    cur.t = t_end;
+    x = cur;
+    closed_ = I;
+    multiplier_ = lam;
+    lambda_scale_ = lam_scale;
+    impulse_ = impulse;
+    last_window_ = last;
+    last_q_ = x.q;
+    last_v_ = x.v;
+    last_t_ = x.t;
+    set_valid_ = true;
+    r.active_contacts = static_cast<int>(I.count());
+    return r;
+  }
+
+  virtual ~rk_event_stepper() = default;
+  rk_event_stepper(const rk_event_stepper&) = default;
+  rk_event_stepper(rk_event_stepper&&) noexcept = default;
+  rk_event_stepper& operator=(const rk_event_stepper&) = default;
+  rk_event_stepper& operator=(rk_event_stepper&&) noexcept = default;
+
+ protected:
+  using ops_type = rk_model_ops<Model, Backend>;
+  using vec = typename ops_type::vec;
+  using lsub = typename ops_type::lsub;
+  using index_list = typename ops_type::index_list;
+  using acceleration_type = rk_acceleration<ops_type>;
+
+  /// One RK step of length τ from x on the closed contacts `idx` (`key` as a mask); `start` is
+  /// the acceleration at x when the stage solver asked for it.
+  virtual step_status integrate_stages(const ops_type& ops, const rk_moreau_parameters& p,
+                                       const state_type& x, const index_list& idx,
+                                       const contact_mask& key, double tau,
+                                       const acceleration_type* start,
+                                       rk_step_output<ops_type>& out, work_counters& w) = 0;
+
+ private:
+  static constexpr double eps = std::numeric_limits<double>::epsilon();
+
+  struct probe {
+    double tau = 0.0;
+    vec q, v;
+    contact_vector phi;
+    bool triggered = false;
+  };
+
+  struct cache_entry {
+    bool valid = false;
+    double t = 0.0;
+    vec q, v;
+    contact_mask key;
+    acceleration_type acc;
+  };
+
+  void check_input(const state_type& x, double h) const {
+    require_positive("h", h);
+    require_size("q", x.q.size(), ops_.dofs());
+    require_size("v", x.v.size(), ops_.dofs());
+    require_finite("q", x.q);
+    require_finite("v", x.v);
+    require(std::isfinite(x.t), "t", x.t, "must be finite");
+  }
+
+  double width(double wbase, double t) const {
+    return std::max(wbase, p_.window_min_factor * eps * std::max(1.0, std::abs(t)));
+  }
+
+  // The acceleration at x on the closed set `key` (two-entry cache: a step's start and end).
+  step_status acceleration_at(const state_type& x, const index_list& idx, const contact_mask& key,
+                              const acceleration_type*& out, work_counters& w) {
+    for (auto& e : cache_) {
+      if (e.valid && e.t == x.t && e.q == x.q && e.v == x.v && (e.key == key).all()) {
+        out = &e.acc;
+        return step_status::success;
+      }
+    }
+    cache_entry& e = cache_[next_entry_];
+    next_entry_ = 1 - next_entry_;
+    e.valid = false;
+    if (!ops_.acceleration(x.t, x.q, x.v, idx, e.acc.a, e.acc.lambda, w)) {
+      return step_status::lcp_failed;
+    }
+    e.valid = true;
+    e.t = x.t;
+    e.q = x.q;
+    e.v = x.v;
+    e.key = key;
+    out = &e.acc;
+    return step_status::success;
+  }
+
+  void remember(const state_type& x, const contact_mask& key, const acceleration_type& acc) {
+    cache_entry& e = cache_[next_entry_];
+    next_entry_ = 1 - next_entry_;
+    e.valid = true;
+    e.t = x.t;
+    e.q = x.q;
+    e.v = x.v;
+    e.key = key;
+    e.acc = acc;
+  }
+
+  // One RK step of length τ from x on the closed set; with closed contacts, the end
+  // multipliers are always produced (the detachment check needs them).
+  step_status integrate(const state_type& x, const index_list& idx, const contact_mask& key,
+                        double tau, rk_step_output<ops_type>& out, work_counters& w) {
+    const acceleration_type* start = nullptr;
+    if (needs_start_acceleration_) {
+      const step_status st = acceleration_at(x, idx, key, start, w);
+      if (st != step_status::success) return st;
+    }
+    ++w.rk_steps;
+    const step_status st = integrate_stages(ops_, p_, x, idx, key, tau, start, out, w);
+    if (st != step_status::success) return st;
+    if (idx.size() > 0 && !out.has_end_acceleration) {
+      const state_type end{x.t + tau, out.q, out.v};
+      const acceleration_type* acc = nullptr;
+      const step_status se = acceleration_at(end, idx, key, acc, w);
+      if (se != step_status::success) return se;
+      out.end = *acc;
+      out.has_end_acceleration = true;
+    } else if (idx.size() == 0) {
+      out.end.lambda.resize(0);
+    }
+    return step_status::success;
+  }
+
+  // Event functions: g − level for open contacts (level = min(0, g at the sub-step's start),
+  // so a contact that just bounced with a slightly negative gap starts at 0), λ + ε_λ for
+  // closed ones. An event is a negative value.
+  contact_vector event_values(const rk_step_output<ops_type>& out, const index_list& idx,
+                              const contact_vector& level, const contact_vector& lam_eps) const {
+    contact_vector phi = ops_.gap(out.q) - level;
+    for (Eigen::Index k = 0; k < idx.size(); ++k) {
+      phi(idx(k)) = out.end.lambda(k) + lam_eps(idx(k));
+    }
+    return phi;
+  }
+
+  step_status run_probe(const state_type& x0, const index_list& idx, const contact_mask& key,
+                        const contact_vector& level, const contact_vector& lam_eps, double tau,
+                        probe& p, work_counters& w) {
+    rk_step_output<ops_type> out;
+    const step_status st = integrate(x0, idx, key, tau, out, w);
+    ++w.event_location_steps;
+    if (st != step_status::success) return st;
+    p.tau = tau;
+    p.q = out.q;
+    p.v = out.v;
+    p.phi = event_values(out, idx, level, lam_eps);
+    p.triggered = (p.phi.array() < 0.0).any();
+    return step_status::success;
+  }
+
+  // Locates the first event of the trial step [0, τ] inside a bracket [lo, hi] of width ≤ wk:
+  // lo is an RK step with no event (its state starts the window), hi one with an event.
+  // Initial guess: the root of the cubic Hermite interpolant of the gap (q and v at both ends)
+  // or the linear interpolant of λ; then secant steps on the tracked event function (the one
+  // with the earliest estimate) until two successive estimates agree to 0.1 wk; then the
+  // bracket is closed around the estimate with probes at ∓0.45 wk. Bisection whenever four
+  // probes did not halve the bracket.
+  step_status locate(const state_type& x0, const index_list& idx, const contact_mask& key,
+                     const contact_vector& level, const contact_vector& lam0,
+                     const contact_vector& lam_eps, const rk_step_output<ops_type>& trial,
+                     const contact_vector& phi_end, double wk, state_type& xa, double& tau_lo,
+                     double& tau_hi, contact_mask& E, work_counters& w) {
+    const Eigen::Index m = ops_.contacts();
+    probe lo;
+    lo.tau = 0.0;
+    lo.q = x0.q;
+    lo.v = x0.v;
+    lo.phi = ops_.gap(x0.q) - level;
+    for (Eigen::Index k = 0; k < idx.size(); ++k) lo.phi(idx(k)) = lam0(idx(k)) + lam_eps(idx(k));
+    lo.phi = lo.phi.cwiseMax(0.0);
+    probe hi;
+    hi.tau = tau_hi;
+    hi.q = trial.q;
+    hi.v = trial.v;
+    hi.phi = phi_end;
+    hi.triggered = true;
+    const contact_vector U0 = ops_.local_velocity(x0.q, x0.v);
+    const contact_vector U1 = ops_.local_velocity(trial.q, trial.v);
+    Eigen::Index tracked = -1;
+    double r = std::numeric_limits<double>::infinity();
+    for (Eigen::Index a = 0; a < m; ++a) {
+      if (!(phi_end(a) < 0.0)) continue;
+      const double est = key(a) ? hi.tau * lo.phi(a) / (lo.phi(a) - phi_end(a))
+                                : hermite_root(lo.phi(a), U0(a), phi_end(a), U1(a), hi.tau);
+      if (est < r || tracked < 0) {
+        r = est;
+        tracked = a;
+      }
+    }
+    probe prev = hi;
+    bool trusted = false;
+    double width_mark = hi.tau - lo.tau;
+    int since_mark = 0;
+    for (int probes = 0; hi.tau - lo.tau > wk && probes < p_.max_location_steps; ++probes) {
+      const double span = hi.tau - lo.tau;
+      bool bisect = false;
+      if (since_mark >= 4) {
+        bisect = span > 0.5 * width_mark;
+        width_mark = span;
+        since_mark = 0;
+      }
+      double x = 0.0;
+      if (bisect || !std::isfinite(r)) {
+        x = lo.tau + 0.5 * span;
+      } else if (trusted) {
+        x = r - lo.tau > 0.5 * wk ? r - 0.45 * wk : r + 0.45 * wk;
+      } else {
+        const double mu = std::min(0.05 * wk, 0.25 * span);
+        x = std::clamp(r, lo.tau + mu, hi.tau - mu);
+      }
+      if (!(x > lo.tau && x < hi.tau)) x = lo.tau + 0.5 * span;
+      probe p;
+      const step_status st = run_probe(x0, idx, key, level, lam_eps, x, p, w);
+      if (st != step_status::success) return st;
+      ++since_mark;
+      (p.triggered ? hi : lo) = p;
+      if (!(hi.phi(tracked) < 0.0)) {
+        // Another contact triggered first: track the earliest one crossing in [lo, hi].
+        double best = std::numeric_limits<double>::infinity();
+        for (Eigen::Index a = 0; a < m; ++a) {
+          if (!(hi.phi(a) < 0.0)) continue;
+          const double est = falsi(lo, hi, a);
+          if (est < best) {
+            best = est;
+            tracked = a;
+          }
+        }
+        prev = p.triggered ? lo : hi;
+      }
+      double r_new = secant(p, prev, tracked);
+      if (!(r_new > lo.tau && r_new < hi.tau)) r_new = falsi(lo, hi, tracked);
+      trusted = std::abs(r_new - r) <= 0.1 * wk;
+      r = r_new;
+      prev = p;
+    }
+    xa.t = x0.t + lo.tau;
+    xa.q = lo.q;
+    xa.v = lo.v;
+    tau_lo = lo.tau;
+    tau_hi = hi.tau;
+    E = hi.phi.array() < 0.0;
+    return step_status::success;
+  }
+
+  static double secant(const probe& a, const probe& b, Eigen::Index k) {
+    const double d = a.phi(k) - b.phi(k);
+    if (!(d != 0.0)) return std::numeric_limits<double>::quiet_NaN();
+    return a.tau - a.phi(k) * (a.tau - b.tau) / d;
+  }
+
+  static double falsi(const probe& lo, const probe& hi, Eigen::Index k) {
+    const double d = lo.phi(k) - hi.phi(k);
+    if (!(d > 0.0)) return lo.tau + 0.5 * (hi.tau - lo.tau);
+    return lo.tau + (hi.tau - lo.tau) * (lo.phi(k) / d);
+  }
+
+  // The Moreau step across [xa.t, t_b]: θ = window_theta, active = the forced set ∪ the
+  // contacts the γ = 1 prediction g + h̄U ≤ 0 activates.
+  step_status window(const state_type& xa, double t_b, const contact_mask& forced, state_type& xb,
+                     contact_vector& P, work_counters& w) const {
+    const double hbar = t_b - xa.t;
+    const contact_vector pred = ops_.gap(xa.q) + hbar * ops_.local_velocity(xa.q, xa.v);
+    const contact_mask active = forced || (pred.array() <= 0.0);
+    ++w.critical_windows;
+    const step_status st = ops_.moreau_window(xa, hbar, p_.window_theta, active, p_, xb, P, w);
+    xb.t = t_b;
+    return st;
+  }
+
+  ops_type ops_;
+  rk_moreau_parameters p_;
+  int order_;
+  bool needs_start_acceleration_;
+  contact_mask closed_;
+  contact_vector multiplier_, lambda_scale_, impulse_;
+  rk_window last_window_;
+  vec last_q_, last_v_;
+  double last_t_ = 0.0;
+  bool set_valid_ = false;
+  cache_entry cache_[2];
+  int next_entry_ = 0;
+};
+
+}  // namespace detail
+}  // namespace nsts

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The half-explicit RK–Moreau hybrid (SPEC §6, the paper's Fig. 5): explicit RK stages for
+/// the smooth phases, the multipliers of each stage from the acceleration-level problem on the
+/// closed contacts; the event handling of rk_moreau.
+
+#include <nsts/integrators/detail/rk_event_core.hpp>
+#include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/integrators/detail/rk_stages.hpp>
+#include <nsts/integrators/tableaux.hpp>
+#include <nsts/lcp/lcp_backend.hpp>
+#include <utility>
+
+namespace nsts {
+
+/// Algorithm 1 with a half-explicit RK method: for i = 1 … s,
+///
+///     V_i = v + h Σ_{j<i} a_ij V'_j,   Q_i = q + h Σ_{j<i} a_ij V_j,
+///     M(Q_i) V'_i = force(t_i, Q_i, V_i) + G_I(Q_i) λ_i,   G_Iᵀ V'_i + (d/dt G_I)ᵀ V_i = 0,
+///
+/// (one force evaluation and one small Cholesky solve per stage; the first stage is the end
+/// acceleration of the previous step, cached), then `q₁ = q + h Σ b_i V_i`,
+/// `v₁ = v + h Σ b_i V'_i`. Order p of the explicit tableau (explicit_euler 1, heun 2, kutta3 3,
+/// classical_rk4 4, dormand_prince_5 5). Events, windows, contact sets, tolerances, failure
+/// reporting and counters: as rk_moreau.
+///
+/// Known behaviour: with explicit Euler the position update `q₁ = q + hv` ignores the
+/// acceleration, so a ball that leaves the ground with a small speed cannot land again inside
+/// the same trial step; each bounce lasts at least one step, the landing speeds settle at
+/// O(h|a|) instead of decaying below the closing tolerance, and the contact never closes
+/// after an accumulation. It keeps bouncing with an amplitude O(h²|a|), the mean impulse per
+/// unit time equal to the resting multiplier to O(h); the error in q is still O(h).
+///
+/// @tparam Model a mechanical_system. @tparam Tableau an explicit tableau of tableaux.hpp
+///   (A strictly lower triangular; checked at compile time). @tparam Backend an LCP backend.
+template <class Model, class Tableau, class Backend = default_lcp_backend_t<Model>>
+class half_explicit_rk_moreau final : public detail::rk_event_stepper<Model, Backend> {
+  using base = detail::rk_event_stepper<Model, Backend>;
+  using stages_type = detail::rk_explicit_stages<Model, Backend, Tableau>;
+
+ public:
+  using tableau_type = Tableau;
+
+  /// Validates `p` (nsts::invalid_argument naming the parameter).
+  explicit half_explicit_rk_moreau(Model model, const rk_moreau_parameters& p = {},
+                                   Backend backend = {})
+      : base(std::move(model), p, std::move(backend), Tableau::order,
+             stages_type::needs_start_acceleration) {}
+
+ private:
+  step_status integrate_stages(const typename base::ops_type& ops, const rk_moreau_parameters& p,
+                               const typename base::state_type& x,
+                               const typename base::index_list& idx,
+                               const typename base::contact_mask& key, double tau,
+                               const typename base::acceleration_type* start,
+                               detail::rk_step_output<typename base::ops_type>& out,
+                               work_counters& w) override {
+    return stages_.integrate(ops, p, x, idx, key, tau, start, out, w);
+  }
+
+  stages_type stages_;
+};
+
+}  // namespace nsts
