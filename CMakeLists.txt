@@ -37,6 +37,51 @@ target_include_directories(nsts INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
 target_compile_features(nsts INTERFACE cxx_std_17)
 target_link_libraries(nsts INTERFACE Eigen3::Eigen)
 
+# Optional component `suitesparse`: target nsts::suitesparse = nsts::nsts + CHOLMOD, with
+# NSTS_HAS_CHOLMOD=1, for the headers in include/nsts/suitesparse/. NSTS_WITH_SUITESPARSE is
+#   AUTO  look for CHOLMOD, enable the component if found (default when nsts is the top level)
+#   ON    require CHOLMOD: configuring fails without it
+#   OFF   do not look (default when nsts is a subproject: its parent pays nothing and gets no
+#         extra target unless it asks)
+# CHOLMOD is found config-first (SuiteSparse >= 7's CHOLMODConfig.cmake, target
+# SuiteSparse::CHOLMOD), else by headers and libraries (Debian 12's SuiteSparse 5.12 ships no
+# CMake files): see cmake/FindSuiteSparse.cmake. -DCMAKE_DISABLE_FIND_PACKAGE_SuiteSparse=ON
+# configures as if SuiteSparse were absent. The installed package does not record this choice:
+# find_package(nsts COMPONENTS suitesparse) looks for CHOLMOD on the consumer's machine.
+if(NSTS_IS_TOP_LEVEL)
+  set(_nsts_suitesparse_default AUTO)
+else()
+  set(_nsts_suitesparse_default OFF)
+endif()
+set(NSTS_WITH_SUITESPARSE "${_nsts_suitesparse_default}" CACHE STRING
+    "nsts::suitesparse (CHOLMOD): AUTO (if found), ON (required) or OFF")
+set_property(CACHE NSTS_WITH_SUITESPARSE PROPERTY STRINGS AUTO ON OFF)
+string(TOUPPER "${NSTS_WITH_SUITESPARSE}" _nsts_with_suitesparse)
+if(_nsts_with_suitesparse STREQUAL "AUTO")
+  set(_nsts_find_suitesparse QUIET)
+elseif(_nsts_with_suitesparse MATCHES "^(ON|YES|TRUE|Y|1)$")
+  set(_nsts_find_suitesparse REQUIRED)
+elseif(_nsts_with_suitesparse MATCHES "^(OFF|NO|FALSE|N|0|)$")
+  set(_nsts_find_suitesparse NONE)
+else()
+  message(FATAL_ERROR "NSTS_WITH_SUITESPARSE = '${NSTS_WITH_SUITESPARSE}': use AUTO, ON or OFF")
+endif()
+if(NOT _nsts_find_suitesparse STREQUAL "NONE")
+  # Ours first, also ahead of a parent's own FindSuiteSparse.cmake (nsts's directory scope only).
+  list(INSERT CMAKE_MODULE_PATH 0 "${PROJECT_SOURCE_DIR}/cmake")
+  find_package(SuiteSparse MODULE ${_nsts_find_suitesparse} COMPONENTS CHOLMOD)
+  if(SuiteSparse_CHOLMOD_FOUND)
+    add_library(nsts_suitesparse INTERFACE)
+    add_library(nsts::suitesparse ALIAS nsts_suitesparse)
+    target_link_libraries(nsts_suitesparse INTERFACE nsts::nsts SuiteSparse::CHOLMOD)
+    target_compile_definitions(nsts_suitesparse INTERFACE NSTS_HAS_CHOLMOD=1)
+    message(STATUS "nsts: component suitesparse enabled (CHOLMOD ${SuiteSparse_CHOLMOD_VERSION})")
+  else()
+    message(STATUS "nsts: CHOLMOD not found, component suitesparse disabled "
+                   "(NSTS_WITH_SUITESPARSE=${NSTS_WITH_SUITESPARSE})")
+  endif()
+endif()
+
 if(NSTS_INSTALL)
   include(CMakePackageConfigHelpers)
   set(NSTS_CMAKE_DIR "${CMAKE_INSTALL_DATADIR}/cmake/nsts")
@@ -52,6 +97,10 @@ if(NSTS_INSTALL)
                                    COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
   install(FILES "${CMAKE_CURRENT_BINARY_DIR}/nstsConfig.cmake"
                 "${CMAKE_CURRENT_BINARY_DIR}/nstsConfigVersion.cmake"
+          DESTINATION ${NSTS_CMAKE_DIR})
+  # Always installed (whatever NSTS_WITH_SUITESPARSE): nstsConfig.cmake uses it when a consumer
+  # asks for the suitesparse component.
+  install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake"
           DESTINATION ${NSTS_CMAKE_DIR})
   install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/LICENSE"
           DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/nsts)

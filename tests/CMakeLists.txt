@@ -29,5 +29,7 @@ add_subdirectory(integrate)
 add_subdirectory(convergence)
 add_subdirectory(compile_fail)
 
+add_subdirectory(suitesparse)
+
 # Consumer projects built against nsts (find_package and add_subdirectory); keep last.
 add_subdirectory(install)

@@ -7,6 +7,14 @@
 #                             install; the version file ignores the consumer's pointer size
 #   install.add_subdirectory  consumer with add_subdirectory(<nsts source>): builds none of
 #                             nsts's tests/examples/benchmarks, inherits none of its warnings
+#   install.find_package_suitesparse
+#                             consumer with find_package(nsts CONFIG REQUIRED COMPONENTS
+#                             suitesparse): nsts::suitesparse links CHOLMOD (only when this build
+#                             found SuiteSparse)
+#   install.suitesparse_absent
+#                             the same consumer with SuiteSparse hidden
+#                             (CMAKE_DISABLE_FIND_PACKAGE_SuiteSparse): nsts without the component
+#                             still works, asking for it fails cleanly
 # The consumer keeps its own CMAKE_CXX_STANDARD 20, which nsts must leave alone.
 
 set(_nsts_install_work "${CMAKE_CURRENT_BINARY_DIR}/work")
@@ -37,3 +45,16 @@ endforeach()
 set_tests_properties(install.install PROPERTIES FIXTURES_SETUP nsts_installed)
 set_tests_properties(install.find_package install.version
                      PROPERTIES FIXTURES_REQUIRED nsts_installed)
+
+# The optional suitesparse component (see suitesparse_consumer/CMakeLists.txt).
+set(_nsts_install_suitesparse_steps suitesparse_absent)
+if(TARGET nsts::suitesparse)
+  list(APPEND _nsts_install_suitesparse_steps find_package_suitesparse)
+endif()
+foreach(_step IN LISTS _nsts_install_suitesparse_steps)
+  add_test(NAME install.${_step}
+           COMMAND "${CMAKE_COMMAND}" ${_nsts_install_args} -DSTEP=${_step}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/run_step.cmake")
+  set_tests_properties(install.${_step} PROPERTIES LABELS install TIMEOUT 300
+                       FIXTURES_REQUIRED nsts_installed)
+endforeach()

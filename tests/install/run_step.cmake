@@ -1,5 +1,6 @@
 # One step of the install tests (see CMakeLists.txt beside this file), run as
-#   cmake -DSTEP=<install|find_package|version|add_subdirectory> -DNSTS_SOURCE_DIR=... \
+#   cmake -DSTEP=<install|find_package|version|add_subdirectory|find_package_suitesparse|
+#                 suitesparse_absent> -DNSTS_SOURCE_DIR=... \
 #         -DNSTS_VERSION=... -DTESTS_DIR=... -DWORK_DIR=... -DGENERATOR=... -DBUILD_TYPE=...
 #         [-DGENERATOR_PLATFORM=...] [-DGENERATOR_TOOLSET=...] [-DMAKE_PROGRAM=...]
 #         [-DCXX_COMPILER=...] [-DEIGEN3_DIR=...] -P run_step.cmake
@@ -104,6 +105,19 @@ elseif(STEP STREQUAL "add_subdirectory")
   build_and_run(consumer-add_subdirectory "${TESTS_DIR}/consumer" -DCONSUMER_MODE=add_subdirectory
                 "-DNSTS_SOURCE_DIR=${NSTS_SOURCE_DIR}" "-DEXPECTED_NSTS_VERSION=${NSTS_VERSION}"
                 -DNSTS_WARNINGS_AS_ERRORS=ON -DNSTS_SANITIZE=ON)
+
+elseif(STEP STREQUAL "find_package_suitesparse")
+  # find_package(nsts CONFIG REQUIRED COMPONENTS suitesparse) on the prefix, SuiteSparse present.
+  require_installed(share/cmake/nsts/FindSuiteSparse.cmake)
+  build_and_run(consumer-suitesparse "${TESTS_DIR}/suitesparse_consumer" -DSUITESPARSE_EXPECTED=ON
+                "-DCMAKE_PREFIX_PATH=${prefix}")
+
+elseif(STEP STREQUAL "suitesparse_absent")
+  # The same consumer with SuiteSparse hidden: nsts alone works, the component is reported missing.
+  require_installed(share/cmake/nsts/FindSuiteSparse.cmake)
+  build_and_run(consumer-suitesparse-absent "${TESTS_DIR}/suitesparse_consumer"
+                -DSUITESPARSE_EXPECTED=OFF "-DCMAKE_PREFIX_PATH=${prefix}"
+                -DCMAKE_DISABLE_FIND_PACKAGE_SuiteSparse=ON)
 
 else()
   message(FATAL_ERROR "run_step.cmake: unknown STEP '${STEP}'")
