@@ -39,8 +39,9 @@ inline double fischer_burmeister(double a, double b) noexcept {
 ///    0/1 indicator of β, (D_a)_ii = 1 − 1/ρ_i, (D_b)_ii = 1 − (W y)_i/ρ_i, ρ_i = √(1 + (W y)_i²):
 ///    the limit of the Jacobians along z + t y, t → 0⁺, hence an element of the B-subdifferential
 ///    ∂_B Φ(z).
-/// 2. Newton direction: H d = −Φ (full-pivoting LU). Accepted when finite and a sufficient
-///    descent direction, ∇ψᵀ d ≤ −descent_rho ‖d‖^descent_p (DFK's test).
+/// 2. Newton direction: H d = −Φ (partial-pivoting LU; a singular H gives a non-finite d, which
+///    is rejected). Accepted when finite and a sufficient descent direction,
+///    ∇ψᵀ d ≤ −descent_rho ‖d‖^descent_p (DFK's test).
 /// 3. Armijo backtracking: the largest t = backtrack_factor^m, m < max_backtracks, with
 ///    ψ(z + t d) ≤ ψ(z) + armijo_sigma · t ∇ψᵀ d (a non-finite trial ψ is rejected).
 /// 4. If the Newton direction fails the test or the line search, a Levenberg–Marquardt
@@ -82,9 +83,9 @@ inline double fischer_burmeister(double a, double b) noexcept {
 ///   tolerance below the round-off floor, not a proof.
 ///
 /// `iterations` counts iterations (accepted steps: Newton, Levenberg–Marquardt or gradient).
-/// Cost per iteration: one n × n full-pivoting LU (O(n³)), one Cholesky more when the Newton
-/// step is rejected, plus a mat-vec per trial step; meant for a few hundred unknowns at most
-/// (n = 1000: about 0.8 s per iteration).
+/// Cost per iteration: one n × n LU (O(n³)), one Cholesky more when the Newton step is
+/// rejected, plus a mat-vec per trial step; meant for a few hundred unknowns at most (n = 1000:
+/// about 0.1 s per iteration).
 ///
 /// @tparam MaxN compile-time bound on n (`nsts::dynamic` for none); with a fixed bound the
 ///   Newton matrix, its LU and every work vector have fixed capacity and the solve never
@@ -136,7 +137,7 @@ struct newton_lcp {
 
     vec x(n), w(n), phi(n), g(n), d(n), xt(n), wt(n), phit(n), best(n), proj(n), da(n), db(n);
     mat H(n, n);
-    Eigen::FullPivLU<mat> lu(n, n);
+    Eigen::PartialPivLU<mat> lu(n);
     mat HtH(n, n);
     Eigen::LLT<mat> llt(n);
 
