@@ -21,11 +21,17 @@
 #include <nsts/model/mechanical_system.hpp>
 #include <nsts/model/newton_impact_law.hpp>
 
+#include <nsts/lcp/block_pivoting_lcp.hpp>
 #include <nsts/lcp/enumerative_lcp.hpp>
 #include <nsts/lcp/lcp_backend.hpp>
 #include <nsts/lcp/lcp_problem.hpp>
 #include <nsts/lcp/lcp_result.hpp>
+#include <nsts/lcp/lemke_lcp.hpp>
+#include <nsts/lcp/newton_lcp.hpp>
+#include <nsts/lcp/pgs_lcp.hpp>
 #include <nsts/lcp/scalar_lcp.hpp>
+#include <nsts/lcp/sparse_delassus.hpp>
+#include <nsts/lcp/sparse_pgs_lcp.hpp>
 
 #include <nsts/integrators/half_explicit_rk_moreau.hpp>
 #include <nsts/integrators/moreau_jean.hpp>

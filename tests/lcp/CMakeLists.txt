@@ -11,3 +11,7 @@ target_compile_definitions(lcp_iterative_test
 nsts_add_test(lcp_contract_test LABEL unit SOURCES contract_test.cpp)
 target_compile_definitions(lcp_contract_test
   PRIVATE "NSTS_SHARED_LCP_DIR=\"${PROJECT_SOURCE_DIR}/../shared/lcp/siconos\"")
+nsts_add_test(lcp_contract_iterative_test LABEL unit SOURCES contract_iterative_test.cpp)
+target_compile_definitions(lcp_contract_iterative_test
+  PRIVATE "NSTS_SHARED_LCP_DIR=\"${PROJECT_SOURCE_DIR}/../shared/lcp/siconos\"")
+nsts_add_test(lcp_block_pivoting_test LABEL unit SOURCES block_pivoting_test.cpp)

@@ -20,8 +20,11 @@ using nsts::lcp_status;
 static_assert(std::is_same_v<nsts::default_lcp_backend_for<1>, nsts::scalar_lcp>);
 static_assert(std::is_same_v<nsts::default_lcp_backend_for<2>, nsts::enumerative_lcp<2>>);
 static_assert(std::is_same_v<nsts::default_lcp_backend_for<4>, nsts::enumerative_lcp<4>>);
+static_assert(std::is_same_v<nsts::default_lcp_backend_for<5>, nsts::lemke_lcp<5>>);
+static_assert(std::is_same_v<nsts::default_lcp_backend_for<64>, nsts::lemke_lcp<64>>);
+static_assert(std::is_same_v<nsts::default_lcp_backend_for<65>, nsts::lemke_lcp<nsts::dynamic>>);
 static_assert(std::is_same_v<nsts::default_lcp_backend_for<nsts::dynamic>,
-                             nsts::enumerative_lcp<nsts::dynamic>>);
+                             nsts::lemke_lcp<nsts::dynamic>>);
 
 struct one_contact_model {
   static constexpr int contacts_at_compile_time = 1;
@@ -32,6 +35,15 @@ struct three_contact_model {
 static_assert(std::is_same_v<nsts::default_lcp_backend_t<one_contact_model>, nsts::scalar_lcp>);
 static_assert(
     std::is_same_v<nsts::default_lcp_backend_t<three_contact_model>, nsts::enumerative_lcp<3>>);
+// A sparse scene gets block principal pivoting on the sparse Delassus matrix.
+struct sparse_constraints {
+  static constexpr bool is_sparse = true;
+};
+struct sparse_model {
+  static constexpr int contacts_at_compile_time = nsts::dynamic;
+  using constraints_type = sparse_constraints;
+};
+static_assert(std::is_same_v<nsts::default_lcp_backend_t<sparse_model>, nsts::block_pivoting_lcp>);
 
 // Concept detection: the library's backends pass; structs missing a part do not.
 static_assert(nsts::detail::check_lcp_backend<nsts::scalar_lcp>());
