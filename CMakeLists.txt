@@ -119,8 +119,7 @@ endif()
 if(NSTS_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
-# TODO(bench owner): drop the EXISTS guard once bench/CMakeLists.txt is in.
-if(NSTS_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
+if(NSTS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 

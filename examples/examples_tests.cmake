@@ -38,7 +38,7 @@ file(WRITE ${_lcp_dir}/infeasible.lcp "1\n-1\n-1\n")               # M = [-1], q
 file(WRITE ${_lcp_dir}/short.lcp "2\n2 1\n1 2\n-1\n")
 file(WRITE ${_lcp_dir}/word.lcp "2\n2 1\n1 x\n-1 -1\n")
 file(WRITE ${_lcp_dir}/nonsquare.lcp "2\n2 1 0\n1 2 0\n-1 -1\n")
-foreach(solver lemke pgs enumerative newton)
+foreach(solver lemke bpp pgs enumerative newton)
   nsts_example_test(lcp_solve_${solver} lcp_solve 0
                     "^0.333333333.*\n0.333333333.*status=solved"
                     --solver ${solver} ${_lcp_dir}/spd.lcp)

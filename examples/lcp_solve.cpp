@@ -1,7 +1,7 @@
 // lcp_solve: solve one LCP  w = M z + q,  0 <= z _|_ w >= 0  read from a file — how users debug a
 // problem a scene produced.
 //
-//   lcp_solve [--solver lemke|pgs|enumerative|newton|scalar] [--tol T] [--max-iter K]
+//   lcp_solve [--solver lemke|bpp|pgs|enumerative|newton|scalar] [--tol T] [--max-iter K]
 //             [--omega W] FILE
 //
 // FILE: the dimension n, then the n x n matrix M row by row, then the n entries of q, all
@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 #include <nsts/lcp/enumerative_lcp.hpp>
 #include <nsts/lcp/lcp_problem.hpp>
+#include <nsts/lcp/block_pivoting_lcp.hpp>
 #include <nsts/lcp/lemke_lcp.hpp>
 #include <nsts/lcp/newton_lcp.hpp>
 #include <nsts/lcp/pgs_lcp.hpp>
@@ -88,9 +89,10 @@ int main(int argc, char** argv) {
   std::string solver, file;
   double tol = 0.0, omega = 1.0;
   int max_iter = 0;
-  app.add_option("--solver", solver, "lemke | pgs | enumerative | newton | scalar (default: "
-                                     "scalar for n = 1, lemke otherwise)")
-      ->check(CLI::IsMember({"lemke", "pgs", "enumerative", "newton", "scalar"}));
+  app.add_option("--solver", solver,
+                 "lemke | bpp (block principal pivoting) | pgs | enumerative | newton | scalar "
+                 "(default: scalar for n = 1, lemke otherwise)")
+      ->check(CLI::IsMember({"lemke", "bpp", "pgs", "enumerative", "newton", "scalar"}));
   auto* tol_opt = app.add_option("--tol", tol, "tolerance on the scaled natural-map residual")
                       ->check(CLI::PositiveNumber);
   auto* iter_opt = app.add_option("--max-iter", max_iter, "iteration (or pivot) cap")
@@ -139,6 +141,11 @@ int main(int argc, char** argv) {
     nsts::lemke_lcp<> b;
     if (set_tol) b.tolerance = tol;
     if (set_iter) b.max_pivots = max_iter;
+    res = nsts::solve(b, problem);
+  } else if (solver == "bpp") {
+    nsts::block_pivoting_lcp b;
+    if (set_tol) b.tolerance = tol;
+    if (set_iter) b.max_iterations = max_iter;
     res = nsts::solve(b, problem);
   } else if (solver == "pgs") {
     nsts::pgs_lcp<> b;

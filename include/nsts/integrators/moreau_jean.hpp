@@ -153,7 +153,13 @@ class moreau_jean {
     const auto& H = model_.constraints().jacobian();
     if constexpr (sparse) {
       // W = Hᵀ M⁻¹ H does not depend on h here (M̂ = M): assembled once per run.
-      MinvH_ = model_.inertia().masses().cwiseInverse().asDiagonal() * H;
+      // M⁻¹H by scaling H's rows in place: O(nnz). (Eigen's diagonal × sparse product
+      // assigned to a sparse matrix moved memory quadratically: 1e5 beads took seconds.)
+      MinvH_ = H;
+      MinvH_.makeCompressed();
+      const auto& masses = model_.inertia().masses();
+      for (Eigen::Index j = 0; j < MinvH_.outerSize(); ++j)
+        for (typename minvh_type::InnerIterator e(MinvH_, j); e; ++e) e.valueRef() /= masses(e.row());
       W_ = (H.transpose() * MinvH_).pruned();
       cached_h_ = h;
       return;

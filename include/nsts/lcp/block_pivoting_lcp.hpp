@@ -124,7 +124,8 @@ Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> indices_where(const Mask& mask, E
 ///
 /// **Linear algebra.** Dense W: LDLᵀ with pivoting (symmetric W) or partial-pivoting LU, on the
 /// extracted W_FF. Sparse W (`Eigen::SparseMatrix<double>`, column-major): W_FF extracted in
-/// O(nnz) and factorized by a simplicial LDLᵀ with AMD ordering (symmetric W) or SparseLU;
+/// O(nnz) and factorized by a simplicial LDLᵀ (symmetric W: in the natural order when W_FF is
+/// banded, bandwidth ≤ banded_natural_order, else after an AMD ordering) or SparseLU;
 /// for the tridiagonal Delassus matrix of the bead column that is O(|F|) per iteration. Memory
 /// and time are allocated per call (dynamic sizes only: `max_size = dynamic`).
 ///
@@ -154,6 +155,9 @@ struct block_pivoting_lcp {
   int max_iterations = 1000;
   /// Block iterations allowed without a fall in the number of infeasible indices.
   int trials = 3;
+  /// Sparse W_FF with at most this bandwidth are factorized in their natural order (no fill
+  /// outside the band), wider ones after an AMD ordering.
+  static constexpr Eigen::Index banded_natural_order = 8;
 
   /// Dense W. On entry `z` may hold a warm start (size n) or be empty.
   template <class MatW, class VecQ, class VecZ>
@@ -233,18 +237,20 @@ struct block_pivoting_lcp {
     for (Eigen::Index a = 0; a < k; ++a) pos(act(a)) = a;
     Eigen::VectorXd qa(k);
     for (Eigen::Index a = 0; a < k; ++a) qa(a) = q.coeff(act(a));
-    // W_AA, in the local numbering.
-    Eigen::SparseMatrix<double> Wa;
-    if (k == n) {
-      Wa = W;
-    } else {
+    // W_AA, in the local numbering: W itself when every index is active (no copy).
+    Eigen::SparseMatrix<double> w_local;
+    if (k != n) {
       std::vector<Eigen::Triplet<double>> t;
       for (Eigen::Index a = 0; a < k; ++a)
         for (inner_iterator e(W, act(a)); e; ++e)
           if (pos(e.row()) >= 0) t.emplace_back(pos(e.row()), a, e.value());
-      Wa.resize(k, k);
-      Wa.setFromTriplets(t.begin(), t.end());
+      w_local.resize(k, k);
+      w_local.setFromTriplets(t.begin(), t.end());
+    } else if (!W.isCompressed()) {
+      w_local = W;
+      w_local.makeCompressed();
     }
+    const Eigen::SparseMatrix<double>& Wa = k != n || !W.isCompressed() ? w_local : W;
     Eigen::VectorXd za(k);
     if (z.size() == n) {
       for (Eigen::Index a = 0; a < k; ++a) za(a) = z.coeff(act(a));
@@ -264,8 +270,14 @@ struct block_pivoting_lcp {
       return scatter(rep);
     }
     if (k == 0) return scatter(rep);
-    Wa.makeCompressed();
     const bool symmetric = detail::sparse_is_symmetric(Wa);
+    const auto band_of = [](const Eigen::SparseMatrix<double>& A) {
+      Eigen::Index bw = 0;
+      for (Eigen::Index j = 0; j < A.outerSize(); ++j)
+        for (inner_iterator e(A, j); e; ++e) bw = std::max(bw, std::abs(e.row() - j));
+      return bw;
+    };
+    const Eigen::Index band_all = band_of(Wa);
     Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> fmap(k);  // local index → index in F, or −1
     std::vector<Eigen::Triplet<double>> t;
     const auto solve_free = [&](const Eigen::Array<bool, Eigen::Dynamic, 1>& free,
@@ -276,17 +288,31 @@ struct block_pivoting_lcp {
       for (Eigen::Index b = 0; b < nf; ++b) fmap(f(b)) = b;
       zz.setZero(k);
       if (nf == 0) return true;
-      t.clear();
       Eigen::VectorXd r(nf);
-      for (Eigen::Index b = 0; b < nf; ++b) {
-        r(b) = -qa(f(b));
-        for (inner_iterator e(Wa, f(b)); e; ++e)
-          if (fmap(e.row()) >= 0) t.emplace_back(fmap(e.row()), b, e.value());
+      for (Eigen::Index b = 0; b < nf; ++b) r(b) = -qa(f(b));
+      // W_FF: W_AA itself when F is every active index (a resting scene), else extracted.
+      Eigen::SparseMatrix<double> s_free;
+      Eigen::Index bandwidth = band_all;
+      if (nf != k) {
+        t.clear();
+        for (Eigen::Index b = 0; b < nf; ++b)
+          for (inner_iterator e(Wa, f(b)); e; ++e)
+            if (fmap(e.row()) >= 0) t.emplace_back(fmap(e.row()), b, e.value());
+        s_free.resize(nf, nf);
+        s_free.setFromTriplets(t.begin(), t.end());
+        bandwidth = band_of(s_free);
       }
-      Eigen::SparseMatrix<double> S(nf, nf);
-      S.setFromTriplets(t.begin(), t.end());
+      const Eigen::SparseMatrix<double>& S = nf != k ? s_free : Wa;
       Eigen::VectorXd x;
-      if (symmetric) {
+      if (symmetric && bandwidth <= banded_natural_order) {
+        // Banded (a chain of contacts): the natural order has no fill outside the band and
+        // costs nothing to compute; AMD costs 4x the factorization on a tridiagonal W.
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                              Eigen::NaturalOrdering<int>>
+            ldlt(S);
+        if (ldlt.info() != Eigen::Success) return false;
+        x = ldlt.solve(r);
+      } else if (symmetric) {
         Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(S);
         if (ldlt.info() != Eigen::Success) return false;
         x = ldlt.solve(r);
