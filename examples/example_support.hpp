@@ -55,6 +55,8 @@ struct run_options {
   std::string csv;
   std::string tableau;  ///< RK–Moreau hybrids: empty for the default (radau5, rk4)
   double C = 1.0;       ///< RK–Moreau hybrids: window constant, window length <= C h^(p+1)
+  double atol = 1e-6;   ///< adaptive Moreau: absolute tolerance (also the guard's threshold)
+  double rtol = 1e-6;   ///< adaptive Moreau: relative tolerance
 };
 
 /// Tableaux of each RK–Moreau integrator, by their command-line names.
@@ -70,6 +72,24 @@ inline const std::vector<std::string>& explicit_tableaux() {
 
 inline bool is_rk(const run_options& o) {
   return o.integrator == "rk-moreau" || o.integrator == "he-rk-moreau";
+}
+
+/// adaptive-moreau (guarded rule) or adaptive-moreau-paper (the paper's rule, no guard).
+inline bool is_adaptive(const run_options& o) {
+  return o.integrator == "adaptive-moreau" || o.integrator == "adaptive-moreau-paper";
+}
+
+// After parsing: --atol / --rtol only mean something to the adaptive integrators.
+inline void check_tolerances(const run_options& o, const CLI::Option* atol,
+                             const CLI::Option* rtol) {
+  if (is_adaptive(o)) return;
+  for (const CLI::Option* opt : {atol, rtol}) {
+    if (opt->count() > 0) {
+      throw CLI::ValidationError(opt->get_name(), opt->as<std::string>() +
+                                                      ": only for --integrator adaptive-moreau "
+                                                      "or adaptive-moreau-paper");
+    }
+  }
 }
 
 // After parsing: a --tableau must belong to the chosen integrator (CLI11 reports the
@@ -98,8 +118,10 @@ inline void check_tableau(run_options& o) {
 
 inline void add_run_options(CLI::App& app, run_options& o) {
   app.add_option("--integrator", o.integrator,
-                 "moreau | moreau-projected | rk-moreau | he-rk-moreau")
-      ->check(CLI::IsMember({"moreau", "moreau-projected", "rk-moreau", "he-rk-moreau"}))
+                 "moreau | moreau-projected | rk-moreau | he-rk-moreau | adaptive-moreau "
+                 "(guarded step-size control) | adaptive-moreau-paper (the paper's rule)")
+      ->check(CLI::IsMember({"moreau", "moreau-projected", "rk-moreau", "he-rk-moreau",
+                             "adaptive-moreau", "adaptive-moreau-paper"}))
       ->capture_default_str();
   app.add_option("--tableau", o.tableau,
                  "RK tableau: rk-moreau radau3|radau5|lobatto2|lobatto4|lobatto6 (default "
@@ -107,14 +129,27 @@ inline void add_run_options(CLI::App& app, run_options& o) {
   app.add_option("--C", o.C, "RK-Moreau window constant: windows <= C h^(p+1), > 0")
       ->check(positive())
       ->capture_default_str();
-  app.parse_complete_callback([&o] { check_tableau(o); });
+  const CLI::Option* atol =
+      app.add_option("--atol", o.atol, "adaptive Moreau: absolute tolerance, > 0")
+          ->check(positive())
+          ->capture_default_str();
+  const CLI::Option* rtol =
+      app.add_option("--rtol", o.rtol, "adaptive Moreau: relative tolerance, >= 0")
+          ->check(non_negative())
+          ->capture_default_str();
+  app.parse_complete_callback([&o, atol, rtol] {
+    check_tableau(o);
+    check_tolerances(o, atol, rtol);
+  });
   app.add_option("--theta", o.theta, "theta of the theta-method, in [0, 1]")
       ->check(unit_interval())
       ->capture_default_str();
   app.add_option("--gamma", o.gamma, "gamma of the gap prediction, in [0, 1]")
       ->check(unit_interval())
       ->capture_default_str();
-  app.add_option("--h", o.h, "time step, > 0")->check(positive())->capture_default_str();
+  app.add_option("--h", o.h, "time step, > 0 (adaptive Moreau: the initial step h0)")
+      ->check(positive())
+      ->capture_default_str();
   app.add_option("--T", o.T, "final time, > 0")->check(positive())->capture_default_str();
   app.add_option("--csv", o.csv, "write the trajectory to FILE (header t,q,v; %.17g)");
 }
@@ -162,8 +197,11 @@ void with_rk_stepper(const Model& model, const run_options& o, F&& f) {
 /// summary line of key=value pairs: work, wall time, and the errors against the exact solution
 /// (L1 and uniform norms of q and v on the grid, Hausdorff distance of q's graphs). The
 /// RK–Moreau integrators add `tableau=`, `C=` after the integrator and their counters
-/// (rk_steps, rejected_steps, event_location_steps, critical_windows) at the end. Exit status
-/// 0 on success, 1 when the integration reported a numerical failure.
+/// (rk_steps, rejected_steps, event_location_steps, critical_windows) at the end. The adaptive
+/// integrators (integrate_adaptive from h0 = --h) add `atol=`, `rtol=`, `guard=` after the
+/// integrator and `rejected_steps`, the smallest and largest accepted step and the most
+/// negative gap on the grid (`min_q`) at the end. Exit status 0 on success, 1 when the
+/// integration reported a numerical failure (step_too_small included).
 template <class Model, class Exact>
 int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_options& o) {
   nsts::moreau_jean_parameters p;
@@ -191,6 +229,19 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
   if (o.integrator == "moreau") {
     nsts::moreau_jean<Model> stepper(model, p);
     integrate(stepper);
+  } else if (is_adaptive(o)) {
+    nsts::adaptive_moreau_parameters ap;
+    ap.moreau = p;
+    ap.atol = o.atol;
+    ap.rtol = o.rtol;
+    ap.guard = o.integrator == "adaptive-moreau";
+    nsts::adaptive_moreau<Model> stepper(model, ap);
+    if (csv_file.is_open()) {
+      nsts::csv_writer writer(csv_file);
+      res = nsts::integrate_adaptive(stepper, x, o.T, o.h, nsts::observe_all(traj, writer));
+    } else {
+      res = nsts::integrate_adaptive(stepper, x, o.T, o.h, traj);
+    }
   } else if (o.integrator == "moreau-projected") {
     nsts::moreau_jean_projected<Model> stepper(model, p);
     integrate(stepper);
@@ -215,6 +266,24 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
                   " rk_steps=%ld rejected_steps=%ld event_location_steps=%ld critical_windows=%ld",
                   res.work.rk_steps, res.work.rejected_steps, res.work.event_location_steps,
                   res.work.critical_windows);
+    rk_tail = buf;
+  }
+  if (is_adaptive(o)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, " atol=%.17g rtol=%.17g guard=%d", o.atol, o.rtol,
+                  o.integrator == "adaptive-moreau" ? 1 : 0);
+    rk_head = buf;
+    const auto& t = traj.times();
+    double h_lo = nan, h_hi = nan;
+    for (std::size_t k = 1; k < t.size(); ++k) {
+      const double hk = t[k] - t[k - 1];
+      h_lo = k == 1 ? hk : std::min(h_lo, hk);
+      h_hi = k == 1 ? hk : std::max(h_hi, hk);
+    }
+    const auto q = traj.q();
+    const double min_q = q.empty() ? nan : *std::min_element(q.begin(), q.end());
+    std::snprintf(buf, sizeof buf, " rejected_steps=%ld h_min_used=%.6g h_max_used=%.6g min_q=%.6e",
+                  res.work.rejected_steps, h_lo, h_hi, min_q);
     rk_tail = buf;
   }
   std::printf(

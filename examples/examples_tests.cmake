@@ -66,3 +66,22 @@ nsts_example_test(ball_bad_tableau bouncing_ball 2 "--tableau.*rk4.*radau3"
 nsts_example_test(oscillator_tableau_without_rk linear_oscillator 2 "--tableau.*radau5"
                   --tableau radau5)
 nsts_example_test(ball_bad_window_constant bouncing_ball 2 "--C.*0" --integrator rk-moreau --C 0)
+
+# Adaptive Moreau (SPEC §5): the guarded rule reaches q_L1 ~ 5e-6 on the ball at tol 1e-6; the
+# paper's rule stalls near 3e-2 with a deep accepted penetration; tolerances are checked and
+# belong to the adaptive integrators only.
+nsts_example_test(ball_adaptive_moreau bouncing_ball 0
+                  "integrator=adaptive-moreau atol=.* guard=1 .*status=success .*err_q_L1=[0-9.]+e-0[6-9] .*rejected_steps=[1-9]"
+                  --integrator adaptive-moreau --atol 1e-6 --rtol 1e-6 --h 0.001)
+nsts_example_test(ball_adaptive_moreau_paper bouncing_ball 0
+                  "integrator=adaptive-moreau-paper .*guard=0 .*status=success .*err_q_L1=[0-9.]+e-0[12] .*min_q=-[0-9.]+e-0[12]"
+                  --integrator adaptive-moreau-paper --atol 1e-6 --rtol 1e-6 --h 0.001)
+nsts_example_test(oscillator_adaptive_moreau linear_oscillator 0
+                  "integrator=adaptive-moreau .*status=success .*err_q_L1=[0-9.]+e-0[4-6]"
+                  --integrator adaptive-moreau --atol 1e-5 --rtol 1e-5 --f -1)
+nsts_example_test(ball_adaptive_csv bouncing_ball 0 "status=success.*CSV t,q,v 0,1,0 rows"
+                  --integrator adaptive-moreau --atol 1e-4 --csv ball_adaptive.csv)
+nsts_example_test(ball_bad_atol bouncing_ball 2 "--atol.*0" --integrator adaptive-moreau --atol 0)
+nsts_example_test(ball_bad_rtol bouncing_ball 2 "--rtol.*-1" --integrator adaptive-moreau --rtol -1)
+nsts_example_test(ball_atol_without_adaptive bouncing_ball 2 "--atol.*only for --integrator adaptive"
+                  --atol 1e-3)

@@ -1,7 +1,9 @@
-// The impacting linear oscillator (the paper's Example 2) integrated by Moreau's scheme or an
-// RK–Moreau hybrid, compared with its exact solution.
+// The impacting linear oscillator (the paper's Example 2) integrated by Moreau's scheme
+// (constant or adaptive steps) or an RK–Moreau hybrid, compared with its exact solution.
 //
-//   linear_oscillator [--integrator moreau|moreau-projected|rk-moreau|he-rk-moreau]
+//   linear_oscillator [--integrator moreau|moreau-projected|rk-moreau|he-rk-moreau
+//                                  |adaptive-moreau|adaptive-moreau-paper]
+//                     [--atol A] [--rtol R]                  (adaptive-moreau*: --h is h0)
 //                     [--tableau radau3|radau5|lobatto2|lobatto4|lobatto6   (rk-moreau)
 //                               |euler|heun|kutta3|rk4|dopri5]              (he-rk-moreau)
 //                     [--C C (window constant)] [--theta θ] [--gamma γ] [--h H]

@@ -30,6 +30,7 @@ add_subdirectory(convergence)
 add_subdirectory(compile_fail)
 
 add_subdirectory(suitesparse)
+add_subdirectory(adaptive)
 
 # Consumer projects built against nsts (find_package and add_subdirectory); keep last.
 add_subdirectory(install)

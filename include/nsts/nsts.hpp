@@ -33,12 +33,14 @@
 #include <nsts/lcp/sparse_delassus.hpp>
 #include <nsts/lcp/sparse_pgs_lcp.hpp>
 
+#include <nsts/integrators/adaptive_moreau.hpp>
 #include <nsts/integrators/half_explicit_rk_moreau.hpp>
 #include <nsts/integrators/moreau_jean.hpp>
 #include <nsts/integrators/moreau_jean_projected.hpp>
 #include <nsts/integrators/rk_moreau.hpp>
 #include <nsts/integrators/tableaux.hpp>
 
+#include <nsts/integrate/integrate_adaptive.hpp>
 #include <nsts/integrate/integrate_const.hpp>
 #include <nsts/integrate/observers.hpp>
 

@@ -18,14 +18,18 @@ TEST(StepStatus, EveryStatusHasItsName) {
   EXPECT_STREQ(nsts::to_string(step_status::newton_not_converged), "newton_not_converged");
   EXPECT_STREQ(nsts::to_string(step_status::projection_failed), "projection_failed");
   EXPECT_STREQ(nsts::to_string(step_status::non_finite), "non_finite");
+  EXPECT_STREQ(nsts::to_string(step_status::step_too_small), "step_too_small");
+  EXPECT_STREQ(nsts::to_string(step_status::too_many_rejections), "too_many_rejections");
 }
 
 TEST(StepStatus, NamesAreDistinctAndUsableAtCompileTime) {
   const std::set<std::string> names = {
       nsts::to_string(step_status::success), nsts::to_string(step_status::lcp_failed),
       nsts::to_string(step_status::newton_not_converged),
-      nsts::to_string(step_status::projection_failed), nsts::to_string(step_status::non_finite)};
-  EXPECT_EQ(names.size(), 5u);
+      nsts::to_string(step_status::projection_failed), nsts::to_string(step_status::non_finite),
+      nsts::to_string(step_status::step_too_small),
+      nsts::to_string(step_status::too_many_rejections)};
+  EXPECT_EQ(names.size(), 7u);
   static_assert(nsts::to_string(step_status::success)[0] == 's');
   static_assert(noexcept(nsts::to_string(step_status::success)));
 }

@@ -12,6 +12,8 @@ enum class step_status {
   newton_not_converged,  ///< Newton on v_{k+1} hit its iteration cap (state untouched)
   projection_failed,     ///< the position projection did not reach its tolerance (untouched)
   non_finite,            ///< the step produced a NaN or infinity (state untouched)
+  step_too_small,        ///< an adaptive step would need h < h_min (state untouched)
+  too_many_rejections,   ///< an adaptive step was rejected max_rejections times (untouched)
 };
 
 /// Human-readable name of a status ("success", "lcp_failed", …).
@@ -22,20 +24,24 @@ constexpr const char* to_string(step_status s) noexcept {
     case step_status::newton_not_converged: return "newton_not_converged";
     case step_status::projection_failed: return "projection_failed";
     case step_status::non_finite: return "non_finite";
+    case step_status::step_too_small: return "step_too_small";
+    case step_status::too_many_rejections: return "too_many_rejections";
   }
   return "unknown";
 }
 
 /// Work done by a step or a run. A force evaluation is one evaluation of the right-hand side of
 /// (16) (`force(t, q, v)`, and each column of a finite-difference Jacobian counts as one).
-/// The last five counters are the RK–Moreau hybrids' (SPEC §6; zero for the other steppers).
+/// The last five counters are the RK–Moreau hybrids' (SPEC §6; zero for the other steppers),
+/// except `rejected_steps`, which adaptive_moreau (SPEC §5) also fills.
 struct work_counters {
   long force_evaluations = 0;
   long lcp_solves = 0;
   long lcp_iterations = 0;  ///< pivots or sweeps, as the backend counts them
   long newton_iterations = 0;
   long rk_steps = 0;              ///< RK steps integrated (trial, location and accepted ones)
-  long rejected_steps = 0;        ///< trial RK steps rejected because they contain an event
+  long rejected_steps = 0;        ///< trial RK steps rejected because they contain an event;
+                                  ///< adaptive_moreau: steps rejected by the error test or guard
   long event_location_steps = 0;  ///< RK steps re-integrated to locate events (in rk_steps)
   long critical_windows = 0;      ///< critical windows crossed with a Moreau step
   long moreau_fallbacks = 0;      ///< step remainders crossed by one Moreau step (event cap)
