@@ -29,6 +29,7 @@ function(nsts_add_benchmark name)
 endfunction()
 
 # The smoke run leaves out the longest runs (seconds each in an optimized build, a minute
-# under the sanitizers): the dense n = 1000 solves and the 10⁵-bead landing.
+# under the sanitizers): the dense n = 1000 solves, the sparse n = 10⁵ ones and the 10⁵-bead
+# landing.
 nsts_add_benchmark(lcp_bench SOURCES lcp_bench.cpp
-                   SMOKE_FILTER "-(BM_bead_landing/100000|BM_solve.*/1000)$")
+                   SMOKE_FILTER "-(BM_bead_landing/100000|BM_solve.*/1000|BM_solve_sparse.*/99856)$")

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <nsts/nsts.hpp>
 #include <nsts/scenes/bead_column.hpp>
@@ -73,6 +74,99 @@ BENCHMARK_TEMPLATE(BM_solve, nsts::pgs_lcp<>)
     ->Arg(200)
     ->Arg(1000);
 BENCHMARK_TEMPLATE(BM_solve, nsts::newton_lcp<>)->Arg(2)->Arg(4)->Arg(10)->Arg(50)->Arg(200);
+
+// BM_solve_p<Backend>/n: the same on a random non-symmetric P-matrix with an indefinite
+// symmetric part (the catalogue's dominant_p_matrix: strictly diagonally dominant rows, so PGS
+// with ω = 1 converges too).
+template <class Backend>
+void BM_solve_p(benchmark::State& state) {
+  const auto n = static_cast<Eigen::Index>(state.range(0));
+  const cat::problem p = cat::dominant_p_matrix(n, static_cast<std::uint32_t>(7000 + n));
+  const Backend backend{};
+  Eigen::VectorXd z;
+  nsts::lcp_report rep;
+  for (auto _ : state) {
+    z.resize(0);
+    rep = backend.solve(p.M, p.q, z);
+    benchmark::DoNotOptimize(z.data());
+    benchmark::ClobberMemory();
+  }
+  if (!rep.ok()) {
+    state.SkipWithError((std::string("not solved: ") + nsts::to_string(rep.status)).c_str());
+    return;
+  }
+  state.counters["iterations"] = rep.iterations;
+  state.counters["residual"] = nsts::lcp_residual(p.M, p.q, z).scaled;
+}
+
+BENCHMARK_TEMPLATE(BM_solve_p, nsts::enumerative_lcp<>)->Arg(4)->Arg(10);
+BENCHMARK_TEMPLATE(BM_solve_p, nsts::lemke_lcp<>)->RangeMultiplier(4)->Range(4, 256);
+BENCHMARK_TEMPLATE(BM_solve_p, nsts::block_pivoting_lcp)->RangeMultiplier(4)->Range(4, 256);
+BENCHMARK_TEMPLATE(BM_solve_p, nsts::pgs_lcp<>)->RangeMultiplier(4)->Range(4, 256);
+BENCHMARK_TEMPLATE(BM_solve_p, nsts::newton_lcp<>)->RangeMultiplier(4)->Range(4, 256);
+
+// BM_solve_sparse<Backend>/n: a sparse SPD problem of n contacts coupled on a square grid (the
+// 5-point stencil W = (4 + σ) I − A_grid, σ = 1/2: an M-matrix, bandwidth √n, like the
+// Delassus matrix of a layer of particles), q uniform in [−1, 1]; W stored as an
+// Eigen::SparseMatrix. Cold solves.
+Eigen::SparseMatrix<double> grid_delassus(Eigen::Index n) {
+  const auto side = static_cast<Eigen::Index>(std::lround(std::sqrt(static_cast<double>(n))));
+  const Eigen::Index m = side * side;
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index i = 0; i < side; ++i) {
+    for (Eigen::Index j = 0; j < side; ++j) {
+      const Eigen::Index k = i * side + j;
+      t.emplace_back(k, k, 4.5);
+      if (j + 1 < side) {
+        t.emplace_back(k, k + 1, -1.0);
+        t.emplace_back(k + 1, k, -1.0);
+      }
+      if (i + 1 < side) {
+        t.emplace_back(k, k + side, -1.0);
+        t.emplace_back(k + side, k, -1.0);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> W(m, m);
+  W.setFromTriplets(t.begin(), t.end());
+  return W;
+}
+
+template <class Backend>
+void BM_solve_sparse(benchmark::State& state) {
+  const Eigen::SparseMatrix<double> W = grid_delassus(state.range(0));
+  cat::rng r(static_cast<std::uint32_t>(5000 + W.rows()));
+  const Eigen::VectorXd q = r.vector(W.rows(), -1.0, 1.0);
+  const Backend backend{};
+  Eigen::VectorXd z;
+  nsts::lcp_report rep;
+  for (auto _ : state) {
+    z.resize(0);
+    rep = backend.solve(W, q, z);
+    benchmark::DoNotOptimize(z.data());
+    benchmark::ClobberMemory();
+  }
+  if (!rep.ok()) {
+    state.SkipWithError((std::string("not solved: ") + nsts::to_string(rep.status)).c_str());
+    return;
+  }
+  state.counters["iterations"] = rep.iterations;
+  state.counters["residual"] = nsts::lcp_residual(W, q, z).scaled;
+  state.counters["n"] = static_cast<double>(W.rows());
+}
+
+BENCHMARK_TEMPLATE(BM_solve_sparse, nsts::block_pivoting_lcp)
+    ->Arg(100)
+    ->Arg(1024)
+    ->Arg(10000)
+    ->Arg(99856)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_solve_sparse, nsts::sparse_pgs_lcp)
+    ->Arg(100)
+    ->Arg(1024)
+    ->Arg(10000)
+    ->Arg(99856)
+    ->Unit(benchmark::kMillisecond);
 
 // ---- the bead column ------------------------------------------------------------------------
 
