@@ -29,16 +29,16 @@ namespace {
 
 namespace cat = nsts_test::lcp_catalogue;
 
-template <class Backend>
-void BM_solve(benchmark::State& state) {
-  const auto n = static_cast<Eigen::Index>(state.range(0));
-  const cat::problem p = cat::delassus_spd(n, static_cast<std::uint32_t>(9000 + n));
+/// The timed loop shared by the solve benchmarks: cold solves of `W z + q` (W dense or
+/// sparse); a backend that does not solve the problem is reported, not timed as a success.
+template <class Backend, class MatW>
+void time_solves(benchmark::State& state, const MatW& W, const Eigen::VectorXd& q) {
   const Backend backend{};
   Eigen::VectorXd z;
   nsts::lcp_report rep;
   for (auto _ : state) {
     z.resize(0);
-    rep = backend.solve(p.M, p.q, z);
+    rep = backend.solve(W, q, z);
     benchmark::DoNotOptimize(z.data());
     benchmark::ClobberMemory();
   }
@@ -47,7 +47,14 @@ void BM_solve(benchmark::State& state) {
     return;
   }
   state.counters["iterations"] = rep.iterations;
-  state.counters["residual"] = nsts::lcp_residual(p.M, p.q, z).scaled;
+  state.counters["residual"] = nsts::lcp_residual(W, q, z).scaled;
+}
+
+template <class Backend>
+void BM_solve(benchmark::State& state) {
+  const auto n = static_cast<Eigen::Index>(state.range(0));
+  const cat::problem p = cat::delassus_spd(n, static_cast<std::uint32_t>(9000 + n));
+  time_solves<Backend>(state, p.M, p.q);
 }
 
 BENCHMARK_TEMPLATE(BM_solve, nsts::scalar_lcp)->Arg(1);
@@ -82,21 +89,7 @@ template <class Backend>
 void BM_solve_p(benchmark::State& state) {
   const auto n = static_cast<Eigen::Index>(state.range(0));
   const cat::problem p = cat::dominant_p_matrix(n, static_cast<std::uint32_t>(7000 + n));
-  const Backend backend{};
-  Eigen::VectorXd z;
-  nsts::lcp_report rep;
-  for (auto _ : state) {
-    z.resize(0);
-    rep = backend.solve(p.M, p.q, z);
-    benchmark::DoNotOptimize(z.data());
-    benchmark::ClobberMemory();
-  }
-  if (!rep.ok()) {
-    state.SkipWithError((std::string("not solved: ") + nsts::to_string(rep.status)).c_str());
-    return;
-  }
-  state.counters["iterations"] = rep.iterations;
-  state.counters["residual"] = nsts::lcp_residual(p.M, p.q, z).scaled;
+  time_solves<Backend>(state, p.M, p.q);
 }
 
 BENCHMARK_TEMPLATE(BM_solve_p, nsts::enumerative_lcp<>)->Arg(4)->Arg(10);
@@ -137,21 +130,7 @@ void BM_solve_sparse(benchmark::State& state) {
   const Eigen::SparseMatrix<double> W = grid_delassus(state.range(0));
   cat::rng r(static_cast<std::uint32_t>(5000 + W.rows()));
   const Eigen::VectorXd q = r.vector(W.rows(), -1.0, 1.0);
-  const Backend backend{};
-  Eigen::VectorXd z;
-  nsts::lcp_report rep;
-  for (auto _ : state) {
-    z.resize(0);
-    rep = backend.solve(W, q, z);
-    benchmark::DoNotOptimize(z.data());
-    benchmark::ClobberMemory();
-  }
-  if (!rep.ok()) {
-    state.SkipWithError((std::string("not solved: ") + nsts::to_string(rep.status)).c_str());
-    return;
-  }
-  state.counters["iterations"] = rep.iterations;
-  state.counters["residual"] = nsts::lcp_residual(W, q, z).scaled;
+  time_solves<Backend>(state, W, q);
   state.counters["n"] = static_cast<double>(W.rows());
 }
 
