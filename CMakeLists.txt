@@ -48,24 +48,8 @@ target_link_libraries(nsts INTERFACE Eigen3::Eigen)
 # CMake files): see cmake/FindSuiteSparse.cmake. -DCMAKE_DISABLE_FIND_PACKAGE_SuiteSparse=ON
 # configures as if SuiteSparse were absent. The installed package does not record this choice:
 # find_package(nsts COMPONENTS suitesparse) looks for CHOLMOD on the consumer's machine.
-if(NSTS_IS_TOP_LEVEL)
-  set(_nsts_suitesparse_default AUTO)
-else()
-  set(_nsts_suitesparse_default OFF)
-endif()
-set(NSTS_WITH_SUITESPARSE "${_nsts_suitesparse_default}" CACHE STRING
-    "nsts::suitesparse (CHOLMOD): AUTO (if found), ON (required) or OFF")
-set_property(CACHE NSTS_WITH_SUITESPARSE PROPERTY STRINGS AUTO ON OFF)
-string(TOUPPER "${NSTS_WITH_SUITESPARSE}" _nsts_with_suitesparse)
-if(_nsts_with_suitesparse STREQUAL "AUTO")
-  set(_nsts_find_suitesparse QUIET)
-elseif(_nsts_with_suitesparse MATCHES "^(ON|YES|TRUE|Y|1)$")
-  set(_nsts_find_suitesparse REQUIRED)
-elseif(_nsts_with_suitesparse MATCHES "^(OFF|NO|FALSE|N|0|)$")
-  set(_nsts_find_suitesparse NONE)
-else()
-  message(FATAL_ERROR "NSTS_WITH_SUITESPARSE = '${NSTS_WITH_SUITESPARSE}': use AUTO, ON or OFF")
-endif()
+include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/nstsComponents.cmake")
+nsts_component_option(NSTS_WITH_SUITESPARSE "nsts::suitesparse (CHOLMOD)" _nsts_find_suitesparse)
 if(NOT _nsts_find_suitesparse STREQUAL "NONE")
   # Ours first, also ahead of a parent's own FindSuiteSparse.cmake (nsts's directory scope only).
   list(INSERT CMAKE_MODULE_PATH 0 "${PROJECT_SOURCE_DIR}/cmake")
@@ -79,6 +63,33 @@ if(NOT _nsts_find_suitesparse STREQUAL "NONE")
   else()
     message(STATUS "nsts: CHOLMOD not found, component suitesparse disabled "
                    "(NSTS_WITH_SUITESPARSE=${NSTS_WITH_SUITESPARSE})")
+  endif()
+endif()
+
+# Optional component `sundials`: target nsts::sundials = nsts::nsts + CVODE (SUNDIALS::cvode with
+# the serial N_Vector, dense matrix and dense linear solver), with NSTS_HAS_SUNDIALS=1, for the
+# headers in include/nsts/sundials/ (the event-driven integrator). NSTS_WITH_SUNDIALS is
+#   AUTO  look for SUNDIALS, enable the component if found (default when nsts is the top level)
+#   ON    require SUNDIALS: configuring fails without it
+#   OFF   do not look (default when nsts is a subproject)
+# SUNDIALS (>= 6, for SUNContext) is found by its own SUNDIALSConfig.cmake (Debian 12:
+# libsundials-dev 6.4); -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON configures as if it were absent.
+# The installed package does not record this choice: find_package(nsts COMPONENTS sundials)
+# looks for SUNDIALS on the consumer's machine.
+nsts_component_option(NSTS_WITH_SUNDIALS "nsts::sundials (CVODE)" _nsts_find_sundials)
+if(NOT _nsts_find_sundials STREQUAL "NONE")
+  find_package(SUNDIALS 6 CONFIG ${_nsts_find_sundials}
+               COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+  if(SUNDIALS_FOUND AND TARGET SUNDIALS::cvode)
+    add_library(nsts_sundials INTERFACE)
+    add_library(nsts::sundials ALIAS nsts_sundials)
+    target_link_libraries(nsts_sundials INTERFACE nsts::nsts SUNDIALS::cvode SUNDIALS::nvecserial
+                                                  SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+    target_compile_definitions(nsts_sundials INTERFACE NSTS_HAS_SUNDIALS=1)
+    message(STATUS "nsts: component sundials enabled (SUNDIALS ${SUNDIALS_VERSION})")
+  else()
+    message(STATUS "nsts: SUNDIALS (CVODE) not found, component sundials disabled "
+                   "(NSTS_WITH_SUNDIALS=${NSTS_WITH_SUNDIALS})")
   endif()
 endif()
 
@@ -113,22 +124,12 @@ if(NSTS_BUILD_TESTS OR NSTS_BUILD_EXAMPLES OR NSTS_BUILD_BENCHMARKS)
   enable_testing()
 endif()
 
-if(NSTS_BUILD_TESTS)
-  add_subdirectory(tests)
-endif()
-if(NSTS_BUILD_EXAMPLES)
-  add_subdirectory(examples)
-endif()
-if(NSTS_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
-endif()
-
-# The main job (`cmake --workflow --preset main`): build the examples, then let
-# bench/order_table.py run them and write the order table and figures.
-if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET linear_oscillator)
-  # Figures are drawn with matplotlib, which tools/setup installs for Debian's /usr/bin/python3;
-  # a python3 earlier on PATH (pyenv, a venv) may lack it, so take the first interpreter that
-  # imports it, else the first python3 found. -DNSTS_PYTHON3=<interpreter> chooses another.
+# Python 3 for the main job and the precision-work smoke test (found before the subdirectories,
+# whose tests use it). Figures are drawn with matplotlib, which tools/setup installs for Debian's
+# /usr/bin/python3; a python3 earlier on PATH (pyenv, a venv) may lack it, so take the first
+# interpreter that imports it, else the first python3 found. -DNSTS_PYTHON3=<interpreter>
+# chooses another. NSTS_PYTHON3_HAS_MATPLOTLIB says whether NSTS_PYTHON3 imports matplotlib.
+if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES)
   if(NOT NSTS_PYTHON3)
     find_package(Python3 COMPONENTS Interpreter QUIET)
     set(_nsts_python3 "${Python3_EXECUTABLE}")
@@ -146,13 +147,59 @@ if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET
       set(NSTS_PYTHON3 "${_nsts_python3}" CACHE FILEPATH "Python 3 for the main job")
     endif()
   endif()
+  set(NSTS_PYTHON3_HAS_MATPLOTLIB OFF)
+  if(NSTS_PYTHON3)
+    execute_process(COMMAND "${NSTS_PYTHON3}" -c "import matplotlib"
+                    RESULT_VARIABLE _nsts_python_rc OUTPUT_QUIET ERROR_QUIET)
+    if(_nsts_python_rc EQUAL 0)
+      set(NSTS_PYTHON3_HAS_MATPLOTLIB ON)
+    else()
+      message(STATUS "nsts: ${NSTS_PYTHON3} cannot import matplotlib: no precision-work charts "
+                     "(run tools/setup or set NSTS_PYTHON3)")
+    endif()
+  endif()
+endif()
+
+if(NSTS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(NSTS_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(NSTS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# The main job (`cmake --workflow --preset main`): build the examples, then let
+# bench/order_table.py run them and print the order table, and bench/precision_work.py +
+# bench/precision_charts.py sweep every integrator and draw the precision-work charts.
+if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET linear_oscillator)
+  # After the order table: the precision-work sweep of every integrator (about 2 minutes on
+  # 2 cores; CSV and JSON in <build>/precision_work/), then its charts (docs/figures/*.png) and
+  # the generated report docs/results.md, whose tables precision_charts.py prints.
+  set(_nsts_pw_dir "${CMAKE_BINARY_DIR}/precision_work")
+  if(NSTS_PYTHON3 AND NSTS_PYTHON3_HAS_MATPLOTLIB)
+    set(_nsts_charts
+      COMMAND "${NSTS_PYTHON3}" "${PROJECT_SOURCE_DIR}/bench/precision_charts.py"
+              --json "${_nsts_pw_dir}/precision_work.json"
+              --figures "${PROJECT_SOURCE_DIR}/docs/figures"
+              --results "${PROJECT_SOURCE_DIR}/docs/results.md")
+  else()
+    set(_nsts_charts
+      COMMAND "${CMAKE_COMMAND}" -E echo
+              "main-job: ${NSTS_PYTHON3} cannot import matplotlib: no charts; run tools/setup"
+      COMMAND "${CMAKE_COMMAND}" -E false)
+  endif()
   if(NSTS_PYTHON3)
     add_custom_target(main-job
       COMMAND "${NSTS_PYTHON3}" "${PROJECT_SOURCE_DIR}/bench/order_table.py"
               --bin-dir "$<TARGET_FILE_DIR:bouncing_ball>"
+      COMMAND "${NSTS_PYTHON3}" "${PROJECT_SOURCE_DIR}/bench/precision_work.py"
+              --bin-dir "$<TARGET_FILE_DIR:bouncing_ball>" --out "${_nsts_pw_dir}" --jobs 2
+      ${_nsts_charts}
       WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
       USES_TERMINAL
-      COMMENT "Running bench/order_table.py on the examples")
+      COMMENT "Running bench/order_table.py, precision_work.py, precision_charts.py")
   else()
     add_custom_target(main-job
       COMMAND "${CMAKE_COMMAND}" -E echo

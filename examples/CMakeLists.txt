@@ -6,6 +6,12 @@ foreach(example bouncing_ball linear_oscillator lcp_solve)
   target_link_libraries(${example} PRIVATE nsts::nsts CLI11::CLI11)
   nsts_strict_target(${example})
 endforeach()
+# --integrator event-driven needs the optional sundials component (NSTS_HAS_SUNDIALS); without
+# it the examples still build and reject that integrator (exit 2).
+if(TARGET nsts::sundials)
+  target_link_libraries(bouncing_ball PRIVATE nsts::sundials)
+  target_link_libraries(linear_oscillator PRIVATE nsts::sundials)
+endif()
 
 if(NSTS_BUILD_TESTS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/examples_tests.cmake)

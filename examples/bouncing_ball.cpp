@@ -2,15 +2,19 @@
 // steps) or an RK–Moreau hybrid, compared with its exact solution.
 //
 //   bouncing_ball [--integrator moreau|moreau-projected|rk-moreau|he-rk-moreau
-//                              |adaptive-moreau|adaptive-moreau-paper]
+//                              |adaptive-moreau|adaptive-moreau-paper
+//                              |event-driven]
 //                 [--atol A] [--rtol R]                  (adaptive-moreau*: --h is h0)
+//                 [--rest-heuristic]                    (event-driven: --h is the output grid;
+//                                                        needs the sundials component)
 //                 [--tableau radau3|radau5|lobatto2|lobatto4|lobatto6   (rk-moreau)
 //                           |euler|heun|kutta3|rk4|dopri5]              (he-rk-moreau)
 //                 [--C C] [--theta θ] [--gamma γ] [--h H] [--T T]
 //                 [--rho ρ] [--q0 Q] [--v0 V] [--f F] [--csv FILE]
 //
 // Prints one summary line: steps, work, wall time, errors of q and v against the exact solution.
-// Exit status: 0 success, 1 numerical failure, 2 bad flag or value.
+// Exit status: 0 success, 1 numerical failure (event-driven: also an accumulation of impacts
+// stopped by its guard), 2 bad flag or value.
 
 #include "example_support.hpp"
 

@@ -14,6 +14,9 @@
 
 #include <CLI/CLI.hpp>
 #include <nsts/nsts.hpp>
+#if defined(NSTS_HAS_SUNDIALS)
+#include <nsts/sundials/event_driven.hpp>
+#endif
 
 namespace example {
 
@@ -55,9 +58,18 @@ struct run_options {
   std::string csv;
   std::string tableau;  ///< RK–Moreau hybrids: empty for the default (radau5, rk4)
   double C = 1.0;       ///< RK–Moreau hybrids: window constant, window length <= C h^(p+1)
-  double atol = 1e-6;   ///< adaptive Moreau: absolute tolerance (also the guard's threshold)
-  double rtol = 1e-6;   ///< adaptive Moreau: relative tolerance
+  double atol = 1e-6;   ///< adaptive Moreau: absolute tolerance (also the guard's threshold);
+                        ///< event-driven: CVODE's absolute tolerance
+  double rtol = 1e-6;   ///< adaptive Moreau, event-driven: relative tolerance
+  bool rest_heuristic = false;  ///< event-driven: close the contact when impacts accumulate
 };
+
+/// Whether this build has the event-driven integrator (the sundials component).
+#if defined(NSTS_HAS_SUNDIALS)
+inline constexpr bool have_event_driven = true;
+#else
+inline constexpr bool have_event_driven = false;
+#endif
 
 /// Tableaux of each RK–Moreau integrator, by their command-line names.
 inline const std::vector<std::string>& implicit_tableaux() {
@@ -79,15 +91,27 @@ inline bool is_adaptive(const run_options& o) {
   return o.integrator == "adaptive-moreau" || o.integrator == "adaptive-moreau-paper";
 }
 
-// After parsing: --atol / --rtol only mean something to the adaptive integrators.
-inline void check_tolerances(const run_options& o, const CLI::Option* atol,
-                             const CLI::Option* rtol) {
-  if (is_adaptive(o)) return;
+/// The event-driven integrator on SUNDIALS CVODE (needs the sundials component).
+inline bool is_event_driven(const run_options& o) { return o.integrator == "event-driven"; }
+
+// After parsing: --atol / --rtol only mean something to the adaptive and event-driven
+// integrators, --rest-heuristic to the event-driven one, which needs the sundials component.
+inline void check_tolerances(const run_options& o, const CLI::Option* atol, const CLI::Option* rtol,
+                             const CLI::Option* heuristic) {
+  if (is_event_driven(o) && !have_event_driven) {
+    throw CLI::ValidationError("--integrator",
+                               "event-driven: not available, this build has no SUNDIALS "
+                               "(configure nsts with -DNSTS_WITH_SUNDIALS=ON)");
+  }
+  if (!is_event_driven(o) && heuristic->count() > 0) {
+    throw CLI::ValidationError("--rest-heuristic", "only for --integrator event-driven");
+  }
+  if (is_adaptive(o) || is_event_driven(o)) return;
   for (const CLI::Option* opt : {atol, rtol}) {
     if (opt->count() > 0) {
       throw CLI::ValidationError(opt->get_name(), opt->as<std::string>() +
-                                                      ": only for --integrator adaptive-moreau "
-                                                      "or adaptive-moreau-paper");
+                                                      ": only for --integrator adaptive-moreau, "
+                                                      "adaptive-moreau-paper or event-driven");
     }
   }
 }
@@ -119,9 +143,10 @@ inline void check_tableau(run_options& o) {
 inline void add_run_options(CLI::App& app, run_options& o) {
   app.add_option("--integrator", o.integrator,
                  "moreau | moreau-projected | rk-moreau | he-rk-moreau | adaptive-moreau "
-                 "(guarded step-size control) | adaptive-moreau-paper (the paper's rule)")
+                 "(guarded step-size control) | adaptive-moreau-paper (the paper's rule) | "
+                 "event-driven (SUNDIALS CVODE with root finding; --h is the output grid)")
       ->check(CLI::IsMember({"moreau", "moreau-projected", "rk-moreau", "he-rk-moreau",
-                             "adaptive-moreau", "adaptive-moreau-paper"}))
+                             "adaptive-moreau", "adaptive-moreau-paper", "event-driven"}))
       ->capture_default_str();
   app.add_option("--tableau", o.tableau,
                  "RK tableau: rk-moreau radau3|radau5|lobatto2|lobatto4|lobatto6 (default "
@@ -130,16 +155,20 @@ inline void add_run_options(CLI::App& app, run_options& o) {
       ->check(positive())
       ->capture_default_str();
   const CLI::Option* atol =
-      app.add_option("--atol", o.atol, "adaptive Moreau: absolute tolerance, > 0")
+      app.add_option("--atol", o.atol, "adaptive Moreau, event-driven: absolute tolerance, > 0")
           ->check(positive())
           ->capture_default_str();
   const CLI::Option* rtol =
-      app.add_option("--rtol", o.rtol, "adaptive Moreau: relative tolerance, >= 0")
+      app.add_option("--rtol", o.rtol,
+                     "adaptive Moreau: relative tolerance, >= 0 (event-driven: > 0)")
           ->check(non_negative())
           ->capture_default_str();
-  app.parse_complete_callback([&o, atol, rtol] {
+  const CLI::Option* heuristic = app.add_flag(
+      "--rest-heuristic", o.rest_heuristic,
+      "event-driven: when impacts accumulate, close the contact and go on (else stop, exit 1)");
+  app.parse_complete_callback([&o, atol, rtol, heuristic] {
     check_tableau(o);
-    check_tolerances(o, atol, rtol);
+    check_tolerances(o, atol, rtol, heuristic);
   });
   app.add_option("--theta", o.theta, "theta of the theta-method, in [0, 1]")
       ->check(unit_interval())
@@ -200,8 +229,13 @@ void with_rk_stepper(const Model& model, const run_options& o, F&& f) {
 /// (rk_steps, rejected_steps, event_location_steps, critical_windows) at the end. The adaptive
 /// integrators (integrate_adaptive from h0 = --h) add `atol=`, `rtol=`, `guard=` after the
 /// integrator and `rejected_steps`, the smallest and largest accepted step and the most
-/// negative gap on the grid (`min_q`) at the end. Exit status 0 on success, 1 when the
-/// integration reported a numerical failure (step_too_small included).
+/// negative gap on the grid (`min_q`) at the end. The event-driven integrator
+/// (integrate_event_driven, output grid of spacing --h) adds `atol=`, `rtol=`, `heuristic=`
+/// after the integrator and `events`, `impacts`, `rejected_steps` (CVODE's error-test
+/// failures) at the end; `steps` are CVODE's steps. Exit status 0 on success, 1 when the
+/// integration reported a numerical failure (step_too_small included) — for event-driven also
+/// when the accumulation guard stopped it (status=event_accumulation, with the time reached on
+/// stderr and the errors measured up to that time).
 template <class Model, class Exact>
 int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_options& o) {
   nsts::moreau_jean_parameters p;
@@ -218,6 +252,7 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
   }
   const auto start = std::chrono::steady_clock::now();
   nsts::integrate_result res;
+  long events = 0, impacts = 0;  // event-driven only
   const auto integrate = [&](auto& stepper) {
     if (csv_file.is_open()) {
       nsts::csv_writer writer(csv_file);
@@ -242,6 +277,22 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
     } else {
       res = nsts::integrate_adaptive(stepper, x, o.T, o.h, traj);
     }
+  } else if (is_event_driven(o)) {
+#if defined(NSTS_HAS_SUNDIALS)
+    nsts::event_driven_parameters ep;
+    ep.atol = o.atol;
+    ep.rtol = o.rtol;
+    ep.rest_heuristic = o.rest_heuristic;
+    nsts::event_driven<Model> stepper(model, ep);
+    if (csv_file.is_open()) {
+      nsts::csv_writer writer(csv_file);
+      res = nsts::integrate_event_driven(stepper, x, o.T, o.h, nsts::observe_all(traj, writer));
+    } else {
+      res = nsts::integrate_event_driven(stepper, x, o.T, o.h, traj);
+    }
+    events = stepper.events();
+    impacts = static_cast<long>(stepper.impact_times().size());
+#endif
   } else if (o.integrator == "moreau-projected") {
     nsts::moreau_jean_projected<Model> stepper(model, p);
     integrate(stepper);
@@ -284,6 +335,15 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
     const double min_q = q.empty() ? nan : *std::min_element(q.begin(), q.end());
     std::snprintf(buf, sizeof buf, " rejected_steps=%ld h_min_used=%.6g h_max_used=%.6g min_q=%.6e",
                   res.work.rejected_steps, h_lo, h_hi, min_q);
+    rk_tail = buf;
+  }
+  if (is_event_driven(o)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, " atol=%.17g rtol=%.17g heuristic=%d", o.atol, o.rtol,
+                  o.rest_heuristic ? 1 : 0);
+    rk_head = buf;
+    std::snprintf(buf, sizeof buf, " events=%ld impacts=%ld rejected_steps=%ld", events, impacts,
+                  res.work.rejected_steps);
     rk_tail = buf;
   }
   std::printf(

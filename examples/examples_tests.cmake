@@ -85,3 +85,39 @@ nsts_example_test(ball_bad_atol bouncing_ball 2 "--atol.*0" --integrator adaptiv
 nsts_example_test(ball_bad_rtol bouncing_ball 2 "--rtol.*-1" --integrator adaptive-moreau --rtol -1)
 nsts_example_test(ball_atol_without_adaptive bouncing_ball 2 "--atol.*only for --integrator adaptive"
                   --atol 1e-3)
+
+# The precision-work programs (bench/precision_work.py --quick: 3 points per method and scene,
+# one run at a time, then bench/precision_charts.py) into a scratch directory of the build tree;
+# checks the CSV, JSON, PNG files and results.md. Needs NSTS_PYTHON3 with matplotlib (found by
+# the top-level CMakeLists.txt before this directory).
+if(NSTS_PYTHON3 AND NSTS_PYTHON3_HAS_MATPLOTLIB)
+  add_test(NAME example.precision_work_quick
+           COMMAND ${CMAKE_COMMAND} "-DPYTHON=${NSTS_PYTHON3}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                   "-DBIN_DIR=$<TARGET_FILE_DIR:bouncing_ball>"
+                   "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/precision_work_quick"
+                   -P ${PROJECT_SOURCE_DIR}/bench/precision_work_test.cmake)
+  set_tests_properties(example.precision_work_quick PROPERTIES LABELS example TIMEOUT 300)
+endif()
+
+# The event-driven integrator (SUNDIALS CVODE, optional component sundials): the oscillator's
+# impact times to the tolerance; the ball's accumulation ends on the guard (exit 1, status
+# event_accumulation) or, with --rest-heuristic, at rest at T; without the component the
+# integrator is rejected (exit 2).
+if(TARGET nsts::sundials)
+  nsts_example_test(oscillator_event_driven linear_oscillator 0
+                    "integrator=event-driven atol=1e-10 .*status=success .*err_q_inf=[0-9.]+e-(09|1[0-9]) .*impacts=2"
+                    --integrator event-driven --atol 1e-10 --rtol 1e-10 --h 0.015625)
+  nsts_example_test(ball_event_driven_accumulation bouncing_ball 1
+                    "integrator=event-driven .*heuristic=0 .*status=event_accumulation .*integration stopped at t = 2.99[89]"
+                    --integrator event-driven --atol 1e-8 --rtol 1e-8 --h 0.015625)
+  nsts_example_test(ball_event_driven_heuristic bouncing_ball 0
+                    "integrator=event-driven .*heuristic=1 .*status=success .*err_q_inf=[0-9.]+e-(0[89]|1[0-9])"
+                    --integrator event-driven --atol 1e-10 --rtol 1e-10 --h 0.015625 --rest-heuristic)
+  nsts_example_test(ball_event_driven_bad_rtol bouncing_ball 2 "rtol = 0"
+                    --integrator event-driven --rtol 0)
+else()
+  nsts_example_test(ball_event_driven_absent bouncing_ball 2 "--integrator.*event-driven.*SUNDIALS"
+                    --integrator event-driven)
+endif()
+nsts_example_test(ball_heuristic_without_event_driven bouncing_ball 2
+                  "--rest-heuristic.*only for --integrator event-driven" --rest-heuristic)

@@ -2,8 +2,11 @@
 // (constant or adaptive steps) or an RK–Moreau hybrid, compared with its exact solution.
 //
 //   linear_oscillator [--integrator moreau|moreau-projected|rk-moreau|he-rk-moreau
-//                                  |adaptive-moreau|adaptive-moreau-paper]
+//                                  |adaptive-moreau|adaptive-moreau-paper
+//                                  |event-driven]
 //                     [--atol A] [--rtol R]                  (adaptive-moreau*: --h is h0)
+//                     [--rest-heuristic]                    (event-driven: --h is the output grid;
+//                                                            needs the sundials component)
 //                     [--tableau radau3|radau5|lobatto2|lobatto4|lobatto6   (rk-moreau)
 //                               |euler|heun|kutta3|rk4|dopri5]              (he-rk-moreau)
 //                     [--C C (window constant)] [--theta θ] [--gamma γ] [--h H]

@@ -20,16 +20,21 @@ TEST(StepStatus, EveryStatusHasItsName) {
   EXPECT_STREQ(nsts::to_string(step_status::non_finite), "non_finite");
   EXPECT_STREQ(nsts::to_string(step_status::step_too_small), "step_too_small");
   EXPECT_STREQ(nsts::to_string(step_status::too_many_rejections), "too_many_rejections");
+  EXPECT_STREQ(nsts::to_string(step_status::event_accumulation), "event_accumulation");
+  EXPECT_STREQ(nsts::to_string(step_status::ode_solver_failed), "ode_solver_failed");
 }
 
 TEST(StepStatus, NamesAreDistinctAndUsableAtCompileTime) {
-  const std::set<std::string> names = {
-      nsts::to_string(step_status::success), nsts::to_string(step_status::lcp_failed),
-      nsts::to_string(step_status::newton_not_converged),
-      nsts::to_string(step_status::projection_failed), nsts::to_string(step_status::non_finite),
-      nsts::to_string(step_status::step_too_small),
-      nsts::to_string(step_status::too_many_rejections)};
-  EXPECT_EQ(names.size(), 7u);
+  const std::set<std::string> names = {nsts::to_string(step_status::success),
+                                       nsts::to_string(step_status::lcp_failed),
+                                       nsts::to_string(step_status::newton_not_converged),
+                                       nsts::to_string(step_status::projection_failed),
+                                       nsts::to_string(step_status::non_finite),
+                                       nsts::to_string(step_status::step_too_small),
+                                       nsts::to_string(step_status::too_many_rejections),
+                                       nsts::to_string(step_status::event_accumulation),
+                                       nsts::to_string(step_status::ode_solver_failed)};
+  EXPECT_EQ(names.size(), 9u);
   static_assert(nsts::to_string(step_status::success)[0] == 's');
   static_assert(noexcept(nsts::to_string(step_status::success)));
 }

@@ -15,6 +15,10 @@
 #                             the same consumer with SuiteSparse hidden
 #                             (CMAKE_DISABLE_FIND_PACKAGE_SuiteSparse): nsts without the component
 #                             still works, asking for it fails cleanly
+#   install.find_package_sundials, install.sundials_absent
+#                             the same two for the optional sundials component
+#                             (sundials_consumer: nsts::event_driven on CVODE, or SUNDIALS hidden
+#                             with CMAKE_DISABLE_FIND_PACKAGE_SUNDIALS)
 # The consumer keeps its own CMAKE_CXX_STANDARD 20, which nsts must leave alone.
 
 set(_nsts_install_work "${CMAKE_CURRENT_BINARY_DIR}/work")
@@ -52,6 +56,19 @@ if(TARGET nsts::suitesparse)
   list(APPEND _nsts_install_suitesparse_steps find_package_suitesparse)
 endif()
 foreach(_step IN LISTS _nsts_install_suitesparse_steps)
+  add_test(NAME install.${_step}
+           COMMAND "${CMAKE_COMMAND}" ${_nsts_install_args} -DSTEP=${_step}
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/run_step.cmake")
+  set_tests_properties(install.${_step} PROPERTIES LABELS install TIMEOUT 300
+                       FIXTURES_REQUIRED nsts_installed)
+endforeach()
+
+# The optional sundials component (see sundials_consumer/CMakeLists.txt).
+set(_nsts_install_sundials_steps sundials_absent)
+if(TARGET nsts::sundials)
+  list(APPEND _nsts_install_sundials_steps find_package_sundials)
+endif()
+foreach(_step IN LISTS _nsts_install_sundials_steps)
   add_test(NAME install.${_step}
            COMMAND "${CMAKE_COMMAND}" ${_nsts_install_args} -DSTEP=${_step}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/run_step.cmake")

@@ -1,6 +1,6 @@
 # One step of the install tests (see CMakeLists.txt beside this file), run as
 #   cmake -DSTEP=<install|find_package|version|add_subdirectory|find_package_suitesparse|
-#                 suitesparse_absent> -DNSTS_SOURCE_DIR=... \
+#                 suitesparse_absent|find_package_sundials|sundials_absent> -DNSTS_SOURCE_DIR=... \
 #         -DNSTS_VERSION=... -DTESTS_DIR=... -DWORK_DIR=... -DGENERATOR=... -DBUILD_TYPE=...
 #         [-DGENERATOR_PLATFORM=...] [-DGENERATOR_TOOLSET=...] [-DMAKE_PROGRAM=...]
 #         [-DCXX_COMPILER=...] [-DEIGEN3_DIR=...] -P run_step.cmake
@@ -118,6 +118,17 @@ elseif(STEP STREQUAL "suitesparse_absent")
   build_and_run(consumer-suitesparse-absent "${TESTS_DIR}/suitesparse_consumer"
                 -DSUITESPARSE_EXPECTED=OFF "-DCMAKE_PREFIX_PATH=${prefix}"
                 -DCMAKE_DISABLE_FIND_PACKAGE_SuiteSparse=ON)
+
+elseif(STEP STREQUAL "find_package_sundials")
+  # find_package(nsts CONFIG REQUIRED COMPONENTS sundials) on the prefix, SUNDIALS present.
+  build_and_run(consumer-sundials "${TESTS_DIR}/sundials_consumer" -DSUNDIALS_EXPECTED=ON
+                "-DCMAKE_PREFIX_PATH=${prefix}")
+
+elseif(STEP STREQUAL "sundials_absent")
+  # The same consumer with SUNDIALS hidden: nsts alone works, the component is reported missing.
+  build_and_run(consumer-sundials-absent "${TESTS_DIR}/sundials_consumer"
+                -DSUNDIALS_EXPECTED=OFF "-DCMAKE_PREFIX_PATH=${prefix}"
+                -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON)
 
 else()
   message(FATAL_ERROR "run_step.cmake: unknown STEP '${STEP}'")

@@ -14,6 +14,8 @@ enum class step_status {
   non_finite,            ///< the step produced a NaN or infinity (state untouched)
   step_too_small,        ///< an adaptive step would need h < h_min (state untouched)
   too_many_rejections,   ///< an adaptive step was rejected max_rejections times (untouched)
+  event_accumulation,    ///< event-driven: events accumulate (guard of event_driven_parameters)
+  ode_solver_failed,     ///< event-driven: the ODE solver (CVODE) stopped with an error
 };
 
 /// Human-readable name of a status ("success", "lcp_failed", …).
@@ -26,6 +28,8 @@ constexpr const char* to_string(step_status s) noexcept {
     case step_status::non_finite: return "non_finite";
     case step_status::step_too_small: return "step_too_small";
     case step_status::too_many_rejections: return "too_many_rejections";
+    case step_status::event_accumulation: return "event_accumulation";
+    case step_status::ode_solver_failed: return "ode_solver_failed";
   }
   return "unknown";
 }

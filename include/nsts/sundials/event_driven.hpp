@@ -1,0 +1,753 @@
+#pragma once
+/// @file
+/// Event-driven integration on SUNDIALS CVODE (needs the optional CMake component
+/// `nsts::sundials`, which defines NSTS_HAS_SUNDIALS=1): smooth phases by BDF with dense Newton,
+/// events located by CVODE's root finding, impacts by Newton's law through nsts's LCP backend.
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nsts/core/errors.hpp>
+#include <nsts/core/state.hpp>
+#include <nsts/core/status.hpp>
+#include <nsts/integrate/integrate_const.hpp>
+#include <nsts/integrators/detail/active_lcp.hpp>
+#include <nsts/integrators/detail/rk_model_ops.hpp>
+#include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/lcp/lcp_backend.hpp>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace nsts {
+
+/// Parameters of event_driven, validated at its construction (nsts::invalid_argument naming the
+/// parameter and its value).
+///
+/// Contact rules (ε the machine epsilon, U = Gᵀv, a = GᵀM⁻¹force + (d/dt G)ᵀv the free normal
+/// acceleration, W = GᵀM⁻¹G):
+///
+///     impact       an open contact's gap crosses 0 downwards with U⁻ < −ε_U
+///     closing      after an event, a contact of the event (or already closed) with
+///                  U⁺ ≤ ε_U (plastic impact, grazing, or rest) that the acceleration-level LCP
+///                  0 ≤ W λ + a ⊥ λ ≥ 0 keeps with λ > ε_λ
+///     detachment   a closed contact's multiplier crosses 0 downwards; the same LCP then opens
+///                  it (λ = 0: its free acceleration separates)
+///     ε_U = closing_velocity + 64ε·max(1, |U⁻|),   ε_λ = 64ε·(|a| + Σ|W λ|)/W_αα
+///
+/// With `closing_velocity` = 0 (the default) only plastic impacts (ρ = 0), grazing and rest
+/// close a contact: a finite accumulation of impacts (ρ > 0 under a load) is then bounced
+/// through one impact at a time until the accumulation guard stops it.
+struct event_driven_parameters {
+  /// CVODE's relative tolerance (CVodeSStolerances), finite and > 0.
+  double rtol = 1e-8;
+  /// CVODE's absolute tolerance on every component of (q, v), finite and > 0.
+  double atol = 1e-10;
+  /// Largest CVODE step (CVodeSetMaxStep), > 0; +∞ (the default) for none.
+  double max_step = std::numeric_limits<double>::infinity();
+  /// ≥ 1: CVODE steps allowed between two returns (an output time or an event,
+  /// CVodeSetMaxNumSteps); more ends the run with step_status::ode_solver_failed.
+  long max_steps = 100000;
+  /// ≥ 1: events (impacts and contact changes) allowed in one run; one more ends it with
+  /// step_status::event_accumulation (a run this long is treated as a likely accumulation).
+  long max_events = 100000;
+  /// The accumulation guard, ≥ 0 (absolute time): an event closer than this to the previous
+  /// one is *short*; `accumulation_events` short events in a row end the run with
+  /// step_status::event_accumulation (or, with `rest_heuristic`, close the contacts). 0 turns
+  /// the guard off (max_events still bounds the run). For a geometric accumulation whose
+  /// intervals shrink by a factor r (the ball: r = ρ), the run then stops at most
+  /// min_event_interval·r^accumulation_events·r/(1 − r) before the accumulation time of the
+  /// computed impact sequence.
+  double min_event_interval = 1e-8;
+  /// ≥ 1: short events in a row that trip the guard (see min_event_interval). An event that
+  /// changes nothing (a root on a separating contact, no impulse, the same closed set) also
+  /// counts as short: CVODE's solution dips through the constraint where the motion is below
+  /// its accuracy.
+  int accumulation_events = 4;
+  /// ≥ 0, in units of `atol`: the resolution guard. An impact after which a contact bounces
+  /// off with U⁺ > 0 under a free acceleration a < 0 towards the constraint, with a ballistic
+  /// height U⁺²/(2|a|) below min_bounce_height·atol, trips the guard at once: CVODE's local
+  /// errors are of that size, so the next flight is noise (its numerical gap dips through 0
+  /// early or never comes back above it: a missed landing). For a geometric accumulation
+  /// (ball: |a| = |f|, r = ρ) the run therefore stops at most 2U⁺/(|a|(1 − r)), U⁺ ≤
+  /// √(2|a|·min_bounce_height·atol), before the accumulation time of the computed impacts.
+  /// 0 turns this guard off.
+  double min_bounce_height = 10.0;
+  /// ≥ 0: the velocity part of the closing threshold ε_U (see the struct comment). A value
+  /// > 0 closes low-speed impacts (like Moreau's scheme does); it neglects flights of height
+  /// ≤ ε_U²/(2|a|) and, for an accumulation, a duration ≤ 2ε_U/(|a|(1 − ρ)).
+  double closing_velocity = 0.0;
+  /// The resting-contact heuristic (default off). When the accumulation guard trips, instead of
+  /// stopping: the contacts of the event and the closed ones go to the acceleration-level LCP,
+  /// those it keeps (λ > ε_λ) close, and the state is projected onto their manifold
+  /// (g_I = 0, U_I = 0, kinetic metric); the run goes on. This neglects the rest of the
+  /// accumulation (a duration below min_event_interval·r/(1 − r), see above). If the LCP keeps
+  /// no contact the run ends with event_accumulation as without the heuristic.
+  bool rest_heuristic = false;
+};
+
+/// Event-driven integration of a mechanical_system with few contacts (dense algebra): the
+/// classical alternative to event capturing, after Pfeiffer–Glocker.
+///
+/// Smooth phases: CVODE (BDF, variable order ≤ 5, dense Newton with CVODE's difference-quotient
+/// Jacobian, `rtol`/`atol`) on y = (q, v) with a constant set I of closed contacts, in the
+/// index-1 form of SPEC §6 (62)–(64):
+///
+///     q̇ = v,   M(q) v̇ = force(t, q, v) + G_I λ_I,   G_Iᵀ v̇ + (d/dt G_I)ᵀ v = 0
+///
+/// (I empty: the free ODE; λ_I from a Cholesky solve with W_II = G_IᵀM⁻¹G_I, which needs G_I of
+/// full column rank — rk_model_ops::acceleration).
+///
+/// Events: CVODE's root finding (CVodeRootInit, direction −1) on one function per contact, the
+/// gap g^α(q) of an open contact and the multiplier λ^α of a closed one. At an event
+/// (t*, q, v⁻) — CVODE's root, located to about 100·ε·(|t*| + h) in time, with the state from
+/// its dense output:
+///
+///     impact (some impacting contact): the Newton impact LCP on S = closed ∪ event contacts,
+///         0 ≤ U⁺ + ρ∘min(U⁻, 0) ⊥ P ≥ 0,   U⁺ = U⁻ + W P,   W = G_SᵀM⁻¹G_S,
+///         v⁺ = v⁻ + M⁻¹ G_S P      (nsts's LCP backend; U⁺ = −ρU⁻ where P > 0)
+///     then the closing / detachment rule of event_driven_parameters (acceleration-level LCP on
+///     closed ∪ event contacts with U⁺ ≤ ε_U), projection of (q, v) onto g_I = 0, U_I = 0 for
+///     the new closed set (rk_model_ops::project), and CVodeReInit at (t*, q, v⁺). After an
+///     impact the first CVODE step is capped at a quarter of the shortest bounce's ballistic
+///     flight U⁺/(2|a|), so that the next landing cannot hide inside one step.
+///
+/// The state at the start of a run (or whenever `advance_to` receives a state other than the
+/// one it returned last) is resolved the same way: contacts with g ≤ 64ε·max(1, ‖q‖∞) are the
+/// event's (an approaching one impacts at t₀, a resting one closes).
+///
+/// Accumulations of impacts (ball, loaded oscillator): each impact is one event, so a finite
+/// accumulation needs infinitely many. The guard of event_driven_parameters stops the run with
+/// step_status::event_accumulation at the event that trips it (the time reached is the
+/// accumulation time up to the guard's tail and CVODE's error), or, with `rest_heuristic`,
+/// closes the contact there and carries on.
+///
+/// Interface: `advance_to(x, t_out)` integrates from the state x (t = x.t) to t_out, crossing
+/// every event in between, and returns the state at t_out (CVODE's dense output: it steps past
+/// t_out and interpolates, so output times do not constrain the steps); consecutive calls
+/// continue one CVODE integration. `set_stop_time(T)` forbids stepping past T
+/// (CVodeSetStopTime), for forces undefined beyond. Drive it with integrate_event_driven.
+///
+/// Work (step_result::work, per call): `force_evaluations` counts every evaluation of
+/// force(t, q, v): CVODE's right-hand side calls (CVodeGetNumRhsEvals), those of its
+/// difference-quotient Jacobian (CVodeGetNumLinRhsEvals), root functions of closed contacts
+/// and the events' own evaluations; `lcp_solves`, `lcp_iterations` the impact and
+/// acceleration-level LCPs; `newton_iterations` CVODE's (CVodeGetNumNonlinSolvIters);
+/// `rejected_steps` CVODE's error-test failures. `steps()` counts CVODE's steps
+/// (CVodeGetNumSteps, summed over re-initializations).
+///
+/// Failure (reported, never thrown): CVODE's errors map to step_status — convergence or linear
+/// solver failures to newton_not_converged, error-test failures and steps below round-off to
+/// step_too_small, a right-hand side that cannot be evaluated (W_II not positive definite,
+/// NaN) to non_finite, anything else (max_steps reached, …) to ode_solver_failed
+/// (`last_cvode_flag()`, `last_message()` keep CVODE's own report); an impact or
+/// acceleration-level LCP not solved to lcp_failed; a failed projection to projection_failed;
+/// the accumulation guard to event_accumulation. On failure x holds the last consistent state
+/// reached (the last output time or event; for event_accumulation the state after the event
+/// that tripped the guard). Bad input (parameters, sizes, non-finite state, t_out < x.t) throws
+/// nsts::invalid_argument naming it; a failed allocation inside SUNDIALS throws
+/// std::runtime_error.
+///
+/// The stepper owns CVODE's memory and hands CVODE a pointer to itself: it is neither copyable
+/// nor movable.
+///
+/// @tparam Model a mechanical_system (any inertia, force and constraints policies; dense).
+/// @tparam Backend an LCP backend (lcp_backend.hpp) for the impact and acceleration-level LCPs;
+///   the default follows from the model's contact count.
+template <class Model, class Backend = default_lcp_backend_t<Model>>
+class event_driven {
+  using ops_type = detail::rk_model_ops<Model, Backend>;
+
+ public:
+  using model_type = Model;
+  using backend_type = Backend;
+  static constexpr int N = Model::dofs_at_compile_time;
+  static constexpr int M = Model::contacts_at_compile_time;
+  using state_type = state<N>;
+  using vector_type = vector<N>;
+  using contact_vector = vector<M>;
+  using contact_mask = Eigen::Array<bool, M, 1>;
+
+  /// Validates `p` (nsts::invalid_argument naming the parameter and its value) and creates the
+  /// CVODE solver (std::runtime_error if SUNDIALS cannot allocate it).
+  explicit event_driven(Model model, const event_driven_parameters& p = {}, Backend backend = {})
+      : ops_(std::move(model), backend), backend_(std::move(backend)), p_(p) {
+    detail::require_positive("rtol", p_.rtol);
+    detail::require_positive("atol", p_.atol);
+    detail::require(p_.max_step > 0.0, "max_step", p_.max_step, "must be > 0 (+inf for none)");
+    detail::require(p_.max_steps >= 1, "max_steps", static_cast<double>(p_.max_steps),
+                    "must be >= 1");
+    detail::require(p_.max_events >= 1, "max_events", static_cast<double>(p_.max_events),
+                    "must be >= 1");
+    detail::require(p_.min_event_interval >= 0.0 && std::isfinite(p_.min_event_interval),
+                    "min_event_interval", p_.min_event_interval, "must be finite and >= 0");
+    detail::require(p_.accumulation_events >= 1, "accumulation_events", p_.accumulation_events,
+                    "must be >= 1");
+    detail::require(p_.min_bounce_height >= 0.0 && std::isfinite(p_.min_bounce_height),
+                    "min_bounce_height", p_.min_bounce_height, "must be finite and >= 0");
+    detail::require(p_.closing_velocity >= 0.0 && std::isfinite(p_.closing_velocity),
+                    "closing_velocity", p_.closing_velocity, "must be finite and >= 0");
+    const Eigen::Index m = ops_.contacts();
+    closed_.setConstant(m, false);
+    lambda_.setZero(m);
+    create_solver();
+  }
+
+  event_driven(const event_driven&) = delete;
+  event_driven& operator=(const event_driven&) = delete;
+  event_driven(event_driven&&) = delete;
+  event_driven& operator=(event_driven&&) = delete;
+  ~event_driven() { free_solver(); }
+
+  const Model& model() const noexcept { return ops_.model(); }
+  const event_driven_parameters& parameters() const noexcept { return p_; }
+
+  /// Forbids CVODE to step past `T` from now on (CVodeSetStopTime; re-applied after every
+  /// event). T must be finite.
+  void set_stop_time(double T) {
+    detail::require(std::isfinite(T), "T", T, "must be finite");
+    stop_time_ = T;
+    has_stop_time_ = true;
+    if (initialized_ && T > cur_.t) CVodeSetStopTime(mem_, T);
+  }
+
+  /// Integrates from `x` to `t_out ≥ x.t` (see the class comment). On success x is the state at
+  /// t_out (x.t = t_out exactly); on failure the last consistent state reached (see the class
+  /// comment) and the status says why. `work` holds this call's work.
+  step_result advance_to(state_type& x, double t_out) {
+    detail::require(std::isfinite(t_out) && t_out >= x.t, "t_out", t_out,
+                    ("must be finite and >= x.t = " + detail::format_value(x.t)).c_str());
+    const work_counters before = totals();
+    step_result out;
+    out.status = run_to(x, t_out);
+    out.work = difference(totals(), before);
+    out.active_contacts = static_cast<int>(closed_.count());
+    return out;
+  }
+
+  /// CVODE steps since construction (summed over re-initializations).
+  long steps() const {
+    long n = 0;
+    if (initialized_) CVodeGetNumSteps(mem_, &n);
+    return steps_base_ + n;
+  }
+  /// Right-hand side evaluations CVODE reports (CVodeGetNumRhsEvals + CVodeGetNumLinRhsEvals,
+  /// summed over re-initializations); work's force_evaluations adds the root functions' and
+  /// the events' evaluations to these.
+  long cvode_rhs_evaluations() const {
+    long a = 0, b = 0;
+    if (initialized_) {
+      CVodeGetNumRhsEvals(mem_, &a);
+      CVodeGetNumLinRhsEvals(mem_, &b);
+    }
+    return rhs_base_ + a + b;
+  }
+  /// Events handled since the last reset (impacts, closings, detachments, spurious roots).
+  long events() const noexcept { return events_; }
+  /// Times of the impacts (events with a non-zero impulse) since the last reset.
+  const std::vector<double>& impact_times() const noexcept { return impact_times_; }
+  /// Contacts closed at the state returned last.
+  const contact_mask& closed_contacts() const noexcept { return closed_; }
+  /// Multipliers λ of the closed contacts at the state returned last (0 for open contacts).
+  /// At output times between events they are computed here, on the first call for that state
+  /// (one acceleration-level solve, not counted in the run's work: output, not integration).
+  const contact_vector& multiplier() const {
+    if (lambda_stale_) {
+      work_counters scratch;
+      compute_multiplier(scratch);
+      lambda_stale_ = false;
+    }
+    return lambda_;
+  }
+  /// CVODE's flag of the last CVode call (CV_SUCCESS, CV_ROOT_RETURN, or its error flag).
+  int last_cvode_flag() const noexcept { return last_flag_; }
+  /// CVODE's last error or warning message ("" if none).
+  const std::string& last_message() const noexcept { return message_; }
+
+ private:
+  using vec = typename ops_type::vec;
+  using cvec = typename ops_type::cvec;
+  using index_list = typename ops_type::index_list;
+  using lsub = typename ops_type::lsub;
+  using matrix_nm = typename ops_type::matrix_nm;
+  static constexpr int max_active = ops_type::max_active;
+  static constexpr double eps = std::numeric_limits<double>::epsilon();
+
+  // ---- SUNDIALS objects --------------------------------------------------------------------
+
+  void create_solver() {
+    const Eigen::Index n = ops_.dofs();
+    const auto ny = static_cast<sunindextype>(2 * n);
+    if (SUNContext_Create(nullptr, &ctx_) != 0) fail_alloc("SUNContext_Create");
+    y_ = N_VNew_Serial(ny, ctx_);
+    if (y_ == nullptr) fail_alloc("N_VNew_Serial");
+    N_VConst(0.0, y_);
+    mem_ = CVodeCreate(CV_BDF, ctx_);
+    if (mem_ == nullptr) fail_alloc("CVodeCreate");
+    CVodeSetErrHandlerFn(mem_, &event_driven::on_error, this);
+    if (CVodeInit(mem_, &event_driven::rhs_callback, 0.0, y_) != CV_SUCCESS)
+      fail_alloc("CVodeInit");
+    CVodeSetUserData(mem_, this);
+    CVodeSStolerances(mem_, p_.rtol, p_.atol);
+    A_ = SUNDenseMatrix(ny, ny, ctx_);
+    if (A_ == nullptr) fail_alloc("SUNDenseMatrix");
+    LS_ = SUNLinSol_Dense(y_, A_, ctx_);
+    if (LS_ == nullptr) fail_alloc("SUNLinSol_Dense");
+    if (CVodeSetLinearSolver(mem_, LS_, A_) != 0) fail_alloc("CVodeSetLinearSolver");
+    CVodeSetMaxNumSteps(mem_, p_.max_steps);
+    if (std::isfinite(p_.max_step)) CVodeSetMaxStep(mem_, p_.max_step);
+    const int m = static_cast<int>(ops_.contacts());
+    if (m > 0) {
+      CVodeRootInit(mem_, m, &event_driven::root_callback);
+      CVodeSetNoInactiveRootWarn(mem_);
+    }
+  }
+
+  [[noreturn]] void fail_alloc(const char* what) {
+    free_solver();
+    throw std::runtime_error(std::string("nsts::event_driven: SUNDIALS ") + what + " failed");
+  }
+
+  void free_solver() noexcept {
+    if (mem_ != nullptr) CVodeFree(&mem_);
+    if (LS_ != nullptr) SUNLinSolFree(LS_);
+    if (A_ != nullptr) SUNMatDestroy(A_);
+    if (y_ != nullptr) N_VDestroy(y_);
+    if (ctx_ != nullptr) SUNContext_Free(&ctx_);
+    mem_ = nullptr;
+    LS_ = nullptr;
+    A_ = nullptr;
+    y_ = nullptr;
+    ctx_ = nullptr;
+  }
+
+  static void on_error(int code, const char* module, const char* function, char* msg, void* data) {
+    auto* self = static_cast<event_driven*>(data);
+    self->message_ = std::string(module ? module : "") + "::" + (function ? function : "") + " (" +
+                     std::to_string(code) + "): " + (msg ? msg : "");
+  }
+
+  static int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<event_driven*>(data);
+    const Eigen::Index n = self->ops_.dofs();
+    const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y), 2 * n);
+    Eigen::Map<Eigen::VectorXd> D(N_VGetArrayPointer(ydot), 2 * n);
+    const vec q = Y.head(n);
+    const vec v = Y.tail(n);
+    vec a(n);
+    lsub lambda;
+    if (!self->ops_.acceleration(t, q, v, self->closed_idx_, a, lambda, self->own_)) {
+      self->rhs_failure_ = step_status::non_finite;
+      return -1;
+    }
+    D.head(n) = v;
+    D.tail(n) = a;
+    return 0;
+  }
+
+  static int root_callback(sunrealtype t, N_Vector y, sunrealtype* gout, void* data) {
+    auto* self = static_cast<event_driven*>(data);
+    const Eigen::Index n = self->ops_.dofs();
+    const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y), 2 * n);
+    const vec q = Y.head(n);
+    const cvec g = self->ops_.gap(q);
+    for (Eigen::Index k = 0; k < g.size(); ++k) gout[k] = g(k);
+    if (self->closed_idx_.size() > 0) {
+      const vec v = Y.tail(n);
+      vec a(n);
+      lsub lambda;
+      if (!self->ops_.acceleration(t, q, v, self->closed_idx_, a, lambda, self->own_)) {
+        self->rhs_failure_ = step_status::non_finite;
+        return -1;
+      }
+      for (Eigen::Index k = 0; k < self->closed_idx_.size(); ++k) {
+        gout[self->closed_idx_(k)] = lambda(k);
+      }
+    }
+    return 0;
+  }
+
+  // ---- work --------------------------------------------------------------------------------
+
+  work_counters totals() const {
+    work_counters w = own_;
+    long nl = 0, ef = 0;
+    if (initialized_) {
+      CVodeGetNumNonlinSolvIters(mem_, &nl);
+      CVodeGetNumErrTestFails(mem_, &ef);
+    }
+    w.newton_iterations += newton_base_ + nl;
+    w.rejected_steps += errfail_base_ + ef;
+    return w;
+  }
+
+  static work_counters difference(const work_counters& a, const work_counters& b) {
+    work_counters d;
+    d.force_evaluations = a.force_evaluations - b.force_evaluations;
+    d.lcp_solves = a.lcp_solves - b.lcp_solves;
+    d.lcp_iterations = a.lcp_iterations - b.lcp_iterations;
+    d.newton_iterations = a.newton_iterations - b.newton_iterations;
+    d.rejected_steps = a.rejected_steps - b.rejected_steps;
+    return d;
+  }
+
+  // Folds CVODE's counters into the bases before CVodeReInit resets them.
+  void snapshot() {
+    if (!initialized_) return;
+    long s = 0, r = 0, l = 0, nl = 0, ef = 0;
+    CVodeGetNumSteps(mem_, &s);
+    CVodeGetNumRhsEvals(mem_, &r);
+    CVodeGetNumLinRhsEvals(mem_, &l);
+    CVodeGetNumNonlinSolvIters(mem_, &nl);
+    CVodeGetNumErrTestFails(mem_, &ef);
+    steps_base_ += s;
+    rhs_base_ += r + l;
+    newton_base_ += nl;
+    errfail_base_ += ef;
+  }
+
+  // ---- the run -----------------------------------------------------------------------------
+
+  bool in_sync(const state_type& x) const {
+    return initialized_ && x.t == cur_.t && x.q.size() == cur_.q.size() && x.q == cur_.q &&
+           x.v == cur_.v;
+  }
+
+  step_status run_to(state_type& x, double t_out) {
+    if (!in_sync(x)) {
+      const Eigen::Index n = ops_.dofs();
+      detail::require_size("x.q", static_cast<long>(x.q.size()), static_cast<long>(n));
+      detail::require_size("x.v", static_cast<long>(x.v.size()), static_cast<long>(n));
+      detail::require_finite("x.q", x.q);
+      detail::require_finite("x.v", x.v);
+      detail::require(std::isfinite(x.t), "x.t", x.t, "must be finite");
+      events_ = 0;
+      short_events_ = 0;
+      impact_times_.clear();
+      last_event_t_ = -std::numeric_limits<double>::infinity();
+      closed_.setConstant(ops_.contacts(), false);
+      closed_idx_ = ops_type::indices(closed_);
+      state_type s = x;
+      const cvec g = ops_.gap(s.q);
+      const double floor_g = 64.0 * eps * std::max(1.0, s.q.template lpNorm<Eigen::Infinity>());
+      contact_mask touching = (g.array() <= floor_g);
+      const step_status st = resolve(s, touching, false);
+      if (st != step_status::success) return st;
+      x = s;
+    }
+    for (;;) {
+      if (t_out - cur_.t <= 4.0 * eps * std::max(1.0, std::abs(t_out))) {
+        x = cur_;
+        x.t = t_out;  // below CVODE's resolution: the state does not change
+        if (t_out != cur_.t) {
+          cur_.t = t_out;
+          needs_reinit_ = true;
+        }
+        return step_status::success;
+      }
+      if (needs_reinit_) reinit();
+      sunrealtype tret = cur_.t;
+      rhs_failure_ = step_status::success;
+      const int flag = CVode(mem_, t_out, y_, &tret, CV_NORMAL);
+      last_flag_ = flag;
+      if (flag < 0) {
+        x = cur_;
+        return map_flag(flag);
+      }
+      const Eigen::Index n = ops_.dofs();
+      const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y_), 2 * n);
+      state_type s;
+      s.t = tret;
+      s.q = Y.head(n);
+      s.v = Y.tail(n);
+      if (flag != CV_ROOT_RETURN) {
+        s.t = t_out;
+        cur_ = s;
+        lambda_stale_ = true;  // computed on request (multiplier()), not at every output time
+        x = cur_;
+        return step_status::success;
+      }
+      contact_mask touching(ops_.contacts());
+      {
+        std::vector<int> info(static_cast<std::size_t>(ops_.contacts()), 0);
+        CVodeGetRootInfo(mem_, info.data());
+        for (Eigen::Index k = 0; k < touching.size(); ++k) {
+          touching(k) = info[static_cast<std::size_t>(k)] != 0;
+        }
+      }
+      const step_status st = resolve(s, touching, true);
+      x = cur_;
+      if (st != step_status::success) return st;
+    }
+  }
+
+  // Handles an event at s (touching: the contacts whose root function fired, or that touch at
+  // a reset): impact LCP, closing/detachment, the guards, projection. On success cur_ = the
+  // resolved state and CVODE is re-initialized at it before the next integration.
+  step_status resolve(state_type& s, const contact_mask& touching, bool counts_as_event) {
+    const Eigen::Index m = ops_.contacts();
+    cur_ = s;  // the pre-event state is the consistent one if anything below fails
+    needs_reinit_ = true;
+    initialized_ = true;
+    if (m == 0) return step_status::success;
+    if (counts_as_event) ++events_;
+    const auto& rho = model().impact_law().restitution();
+    const matrix_nm G = ops_.jacobian(s.q);
+    const auto MiG = model().inertia().solve(s.q, G).eval();
+    const auto W = (G.transpose() * MiG).eval();
+    const cvec U = G.transpose() * s.v;
+    cvec eps_u(m);
+    for (Eigen::Index k = 0; k < m; ++k) {
+      eps_u(k) = p_.closing_velocity + 64.0 * eps * std::max(1.0, std::abs(U(k)));
+    }
+    // Impact: some open contact of the event approaching; the LCP on closed ∪ event contacts.
+    const contact_mask impact_set = closed_ || touching;
+    bool approaching = false;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      if (touching(k) && !closed_(k) && U(k) < -eps_u(k)) approaching = true;
+    }
+    cvec P = cvec::Zero(m);
+    bool bounced = false;
+    if (approaching) {
+      cvec b(m);
+      for (Eigen::Index k = 0; k < m; ++k) b(k) = U(k) + rho(k) * std::min(U(k), 0.0);
+      int count = 0;
+      if (!detail::solve_active_lcp<max_active>(backend_, W, b, impact_set, P, own_, count)) {
+        return step_status::lcp_failed;
+      }
+      if (P.maxCoeff() > 0.0) {
+        s.v += MiG * P;
+        impact_times_.push_back(s.t);
+        bounced = true;
+      }
+    }
+    const cvec Up = G.transpose() * s.v;
+    const vec F = ops_.force(s.t, s.q, s.v, own_);
+    const cvec a = G.transpose() * model().inertia().solve(s.q, F) + ops_.curvature(s.q, s.v);
+    contact_mask candidate = closed_;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      if (impact_set(k) && Up(k) <= eps_u(k)) candidate(k) = true;
+    }
+    contact_mask closed_new = closed_;
+    step_status st = close_contacts(candidate, W, a, closed_new);
+    if (st != step_status::success) return st;
+    // The guards (see event_driven_parameters).
+    if (counts_as_event) {
+      bool trip = events_ > p_.max_events;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        if (!bounced || closed_new(k) || !impact_set(k) || !(Up(k) > 0.0) || !(a(k) < 0.0)) {
+          continue;
+        }
+        if (Up(k) * Up(k) / (-2.0 * a(k)) < p_.min_bounce_height * p_.atol) trip = true;
+      }
+      const bool changed = bounced || (closed_new != closed_).any();
+      const bool is_short =
+          !changed || (p_.min_event_interval > 0.0 && s.t - last_event_t_ < p_.min_event_interval);
+      short_events_ = is_short ? short_events_ + 1 : 0;
+      last_event_t_ = s.t;
+      if (short_events_ >= p_.accumulation_events) trip = true;
+      if (trip) {
+        bool rescued = false;
+        if (p_.rest_heuristic && events_ <= p_.max_events) {
+          contact_mask closed_heur = closed_new;
+          st = close_contacts(closed_new || impact_set, W, a, closed_heur);
+          if (st != step_status::success) return st;
+          if ((closed_heur && !closed_new).any()) {
+            closed_new = closed_heur;
+            rescued = true;
+            short_events_ = 0;
+          }
+        }
+        if (!rescued) {
+          st = commit(s, closed_new, bounced, Up, a);
+          return st != step_status::success ? st : step_status::event_accumulation;
+        }
+      }
+    }
+    return commit(s, closed_new, bounced, Up, a);
+  }
+
+  // Acceleration-level LCP 0 ≤ W λ + a ⊥ λ ≥ 0 on `candidate`: closed = the candidates it
+  // keeps with λ > ε_λ.
+  template <class MatW, class MaskC>
+  step_status close_contacts(const MaskC& candidate, const MatW& W, const cvec& a,
+                             contact_mask& closed) {
+    const Eigen::Index m = ops_.contacts();
+    closed.setConstant(m, false);
+    const contact_mask cand = candidate;
+    if (!cand.any()) return step_status::success;
+    cvec z = cvec::Zero(m);
+    int count = 0;
+    if (!detail::solve_active_lcp<max_active>(backend_, W, a, cand, z, own_, count)) {
+      return step_status::lcp_failed;
+    }
+    for (Eigen::Index k = 0; k < m; ++k) {
+      if (!cand(k)) continue;
+      double row = std::abs(a(k));
+      for (Eigen::Index j = 0; j < m; ++j) row += std::abs(W(k, j) * z(j));
+      if (z(k) > 64.0 * eps * row / W(k, k)) closed(k) = true;
+    }
+    return step_status::success;
+  }
+
+  // Installs the resolved state: projection onto the closed set, the first-step cap after a
+  // bounce (a quarter of the shortest ballistic flight U⁺/(2|a|)), and the multipliers.
+  step_status commit(state_type& s, const contact_mask& closed, bool bounced, const cvec& Up,
+                     const cvec& a) {
+    const index_list idx = ops_type::indices(closed);
+    const step_status st = ops_.project(s.q, s.v, idx, projection_parameters());
+    if (st != step_status::success) return st;
+    closed_ = closed;
+    closed_idx_ = idx;
+    first_step_ = 0.0;
+    if (bounced) {
+      for (Eigen::Index k = 0; k < a.size(); ++k) {
+        if (closed_(k) || !(Up(k) > 0.0) || !(a(k) < 0.0)) continue;
+        const double quarter = 0.5 * Up(k) / -a(k);
+        if (first_step_ == 0.0 || quarter < first_step_) first_step_ = quarter;
+      }
+    }
+    cur_ = s;
+    update_multiplier();
+    needs_reinit_ = true;
+    return step_status::success;
+  }
+
+  void update_multiplier() {
+    compute_multiplier(own_);
+    lambda_stale_ = false;
+  }
+
+  void compute_multiplier(work_counters& work) const {
+    lambda_.setZero(ops_.contacts());
+    if (closed_idx_.size() == 0) return;
+    vec a(ops_.dofs());
+    lsub l;
+    if (!ops_.acceleration(cur_.t, cur_.q, cur_.v, closed_idx_, a, l, work)) return;
+    for (Eigen::Index k = 0; k < closed_idx_.size(); ++k) lambda_(closed_idx_(k)) = l(k);
+  }
+
+  void reinit() {
+    snapshot();
+    const Eigen::Index n = ops_.dofs();
+    Eigen::Map<Eigen::VectorXd> Y(N_VGetArrayPointer(y_), 2 * n);
+    Y.head(n) = cur_.q;
+    Y.tail(n) = cur_.v;
+    CVodeReInit(mem_, cur_.t, y_);
+    CVodeSetInitStep(mem_, first_step_);
+    if (has_stop_time_ && stop_time_ > cur_.t) CVodeSetStopTime(mem_, stop_time_);
+    if (ops_.contacts() > 0) {
+      std::vector<int> dir(static_cast<std::size_t>(ops_.contacts()), -1);
+      CVodeSetRootDirection(mem_, dir.data());
+    }
+    needs_reinit_ = false;
+  }
+
+  step_status map_flag(int flag) const {
+    switch (flag) {
+      case CV_RHSFUNC_FAIL:
+      case CV_FIRST_RHSFUNC_ERR:
+      case CV_REPTD_RHSFUNC_ERR:
+      case CV_UNREC_RHSFUNC_ERR:
+      case CV_RTFUNC_FAIL:
+        return rhs_failure_ != step_status::success ? rhs_failure_ : step_status::non_finite;
+      case CV_CONV_FAILURE:
+      case CV_LSETUP_FAIL:
+      case CV_LSOLVE_FAIL:
+      case CV_NLS_FAIL:
+      case CV_NLS_SETUP_FAIL: return step_status::newton_not_converged;
+      case CV_ERR_FAILURE:
+      case CV_TOO_MUCH_ACC:
+      case CV_TOO_CLOSE: return step_status::step_too_small;
+      default: return step_status::ode_solver_failed;
+    }
+  }
+
+  static const rk_moreau_parameters& projection_parameters() {
+    static const rk_moreau_parameters p{};
+    return p;
+  }
+
+  ops_type ops_;
+  Backend backend_;  // the LCPs solved here (ops_ keeps its own copy for its closing rule)
+  event_driven_parameters p_;
+  SUNContext ctx_ = nullptr;
+  void* mem_ = nullptr;
+  N_Vector y_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver LS_ = nullptr;
+
+  state_type cur_;
+  bool initialized_ = false;
+  bool needs_reinit_ = true;
+  double first_step_ = 0.0;
+  bool has_stop_time_ = false;
+  double stop_time_ = 0.0;
+  contact_mask closed_;
+  index_list closed_idx_;
+  mutable contact_vector lambda_;
+  mutable bool lambda_stale_ = false;
+  step_status rhs_failure_ = step_status::success;
+  int last_flag_ = CV_SUCCESS;
+  std::string message_;
+
+  long events_ = 0;
+  int short_events_ = 0;
+  double last_event_t_ = -std::numeric_limits<double>::infinity();
+  std::vector<double> impact_times_;
+
+  work_counters own_;
+  long steps_base_ = 0, rhs_base_ = 0, newton_base_ = 0, errfail_base_ = 0;
+};
+
+/// Integrates from `x.t` to `T` with an event-driven stepper (event_driven), reporting on a
+/// uniform output grid: `observer(x)` is called at t₀ and at t_k = t₀ + k·h_out (by
+/// multiplication; the last output is T exactly, as in integrate_const), each state from
+/// CVODE's dense output (the events in between are crossed, not observed). CVODE's steps are
+/// independent of h_out. The stepper's stop time is set to T.
+///
+/// Returns the status of the call that stopped the run (x then holds the last consistent state
+/// and `res.t` its time: for event_accumulation, the event that tripped the guard), `steps` =
+/// CVODE's steps, `work` the summed work.
+/// Throws nsts::invalid_argument for h_out ≤ 0 or T < t₀ (naming them).
+template <class Stepper, class State, class Observer = null_observer>
+integrate_result integrate_event_driven(Stepper& stepper, State& x, double T, double h_out,
+                                        Observer&& observer = {}) {
+  detail::require_positive("h_out", h_out);
+  detail::require(std::isfinite(T) && T >= x.t, "T", T, "must be finite and >= the initial time");
+  const double t0 = x.t;
+  const double span = T - t0;
+  const double ratio = span / h_out;
+  const long n = span <= 0.0 ? 0
+                             : static_cast<long>(std::ceil(
+                                   ratio * (1.0 - 8 * std::numeric_limits<double>::epsilon())));
+  integrate_result res;
+  res.t = t0;
+  stepper.set_stop_time(T);
+  const long steps0 = stepper.steps();
+  observer(static_cast<const State&>(x));
+  for (long k = 0; k < n; ++k) {
+    const double t_next = k + 1 == n ? T : t0 + static_cast<double>(k + 1) * h_out;
+    const step_result r = stepper.advance_to(x, t_next);
+    res.work += r.work;
+    if (!r.ok()) {
+      res.status = r.status;
+      res.t = x.t;
+      break;
+    }
+    res.t = x.t;
+    observer(static_cast<const State&>(x));
+  }
+  res.steps = stepper.steps() - steps0;
+  return res;
+}
+
+}  // namespace nsts
