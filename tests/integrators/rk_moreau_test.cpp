@@ -187,6 +187,58 @@ TEST(RkMoreauMultiContact, TwoIndependentBallsMatchTheirExactSolutions) {
   check_two_balls<rk4_stepper>(1e-6);
 }
 
+// Three independent balls (unit masses, weight 2, ρ = 1/2) dropped from 1, 0.7 and 0.4 at
+// h = 1e-3: windows of C h⁴ = 1e-12 with Radau IIA 3. Each accumulation takes a bounce per
+// window until the landing speed is below the closing tolerance ε_U = κ_U·w·|a| (SPEC §6), at
+// most ⌈log₂(U₀/ε_U)⌉ + 1 bounces from a landing speed U₀ ≤ 2 — 38 here. Every window solves
+// one LCP on the three contacts, where the closing ball's velocity of 1e-11 sits next to
+// contacts at rest or at speed 1: an LCP that rounds it to zero drops the impulse, the ball
+// sinks below ε_U without closing and the step ran into the window cap (10⁵ windows, 0.1 s
+// per step) before the LCP residual became componentwise.
+template <template <class> class Stepper>
+void check_three_balls_at_small_steps(const char* what) {
+  const auto model = nsts::make_system(
+      nsts::constant_inertia<3>(matrix<3, 3>::Identity()),
+      nsts::constant_force<3>(vector<3>::Constant(-2.0)),
+      nsts::linear_constraints<3, 3>(matrix<3, 3>::Identity(), vector<3>::Zero()),
+      nsts::newton_impact_law<3>(vector<3>::Constant(0.5)));
+  Stepper<std::decay_t<decltype(model)>> st(model);
+  state<3> x{0.0, vector<3>(1.0, 0.7, 0.4), vector<3>::Zero()};
+  const double h = 1e-3;
+  const int order = std::decay_t<decltype(st)>::tableau_type::order;
+  const double w = st.parameters().C * std::pow(h, order + 1);
+  const double eps_u = st.parameters().closing_velocity_factor * w * 2.0;
+  const long per_ball = static_cast<long>(std::ceil(std::log2(2.0 / eps_u))) + 1;
+  nsts::work_counters total;
+  long most = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const auto r = st.step(x, h);
+    ASSERT_TRUE(r.ok()) << what << ": " << nsts::to_string(r.status) << " at t = " << x.t;
+    total += r.work;
+    most = std::max(most, r.work.critical_windows);
+  }
+  std::printf("three balls %s, h = 1e-3: %ld windows (bound %ld), at most %ld in one step, %ld "
+              "location steps\n",
+              what, total.critical_windows, 3 * per_ball, most, total.event_location_steps);
+  EXPECT_EQ(total.moreau_fallbacks, 0) << what;
+  EXPECT_LE(total.critical_windows, 3 * per_ball) << what;
+  EXPECT_TRUE(st.closed_contacts().all()) << what;
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(x.q(a), 0.0) << what;
+    EXPECT_NEAR(st.multiplier()(a), 2.0, 1e-12) << what;
+  }
+}
+
+template <class Model>
+using radau3_stepper = nsts::rk_moreau<Model, nsts::radau_iia_3>;
+template <class Model>
+using heun_stepper = nsts::half_explicit_rk_moreau<Model, nsts::heun>;
+
+TEST(RkMoreauMultiContact, AccumulationsAtSmallStepsTakeABounceEachWindow) {
+  check_three_balls_at_small_steps<radau3_stepper>("radau3");
+  check_three_balls_at_small_steps<heun_stepper>("heun");
+}
+
 // A rod (height y, angle φ) dropped tilted onto two supports g = y ∓ φ, M = diag(2, 1/2),
 // weight 4: it bounces and rocks, then rests on both supports with λ = (2, 2).
 TEST(RkMoreauMultiContact, RodComesToRestOnBothSupports) {

@@ -304,8 +304,14 @@ TEST(EnumerativeLcp, FixedBound) {
 }
 
 TEST(EnumerativeLcp, ToleranceIsTheAcceptanceThreshold) {
-  // W = [0], q = [−1e-4] has no solution; z = 0 has scaled residual 1e-4.
-  const Eigen::Matrix<double, 1, 1> W(0.0), q(-1e-4);
+  // W = [[1, −1], [−1, 1]], q = (−1, 1 − a): w₁ + w₂ = −a < 0 for every z, no solution. The best
+  // basis, z = (1, 0), leaves w = (0, −a) with scaled residual a / (|q₂| + 1) ≈ a/2.
+  Eigen::Matrix2d W;
+  W << 1.0, -1.0, -1.0, 1.0;
+  const Eigen::Vector2d q(-1.0, 1.0 - 2e-4);
+  const double best = std::abs(-1.0 + q(1)) / (std::abs(q(1)) + 1.0);
+  ASSERT_GT(best, 0.9e-4);
+  ASSERT_LT(best, 1.1e-4);
   Eigen::VectorXd z;
   nsts::enumerative_lcp<> strict;
   EXPECT_EQ(strict.solve(W, q, z).status, lcp_status::no_solution);
@@ -313,7 +319,26 @@ TEST(EnumerativeLcp, ToleranceIsTheAcceptanceThreshold) {
   loose.tolerance = 1e-3;
   const auto r = loose.solve(W, q, z);
   EXPECT_EQ(r.status, lcp_status::solved);
-  EXPECT_NEAR(r.residual, 1e-4, 1e-18);
+  EXPECT_EQ(r.residual, best);
+  EXPECT_EQ(z, Eigen::Vector2d(1.0, 0.0));
+}
+
+TEST(EnumerativeLcp, SmallRightHandSidesAreSolvedNotRoundedToZero) {
+  // The critical windows of RK–Moreau solve LCPs with velocities of 1e-11 (a contact closing
+  // at the end of an accumulation), next to contacts at speed 1. z = 0 in a component is a
+  // 100 % error there, whatever the other components; with a residual floored at 1 the
+  // enumeration accepted it (the accumulation then never closed: 10⁵ windows per step).
+  const Eigen::Matrix3d W = Eigen::Vector3d(1.0, 2.0, 1.0).asDiagonal();
+  for (const Eigen::Vector3d& q : {Eigen::Vector3d(-1e-11, -2e-11, -5e-12),
+                                  Eigen::Vector3d(-1.0, -2e-11, 3.0)}) {
+    Eigen::VectorXd z;
+    const auto r = nsts::enumerative_lcp<3>{}.solve(W, q, z);
+    ASSERT_EQ(r.status, lcp_status::solved);
+    const Eigen::Vector3d exact = (-q).cwiseMax(0.0).cwiseQuotient(W.diagonal());
+    EXPECT_LE((z - exact).cwiseAbs().maxCoeff(), 1e-15 * exact.cwiseAbs().maxCoeff())
+        << z.transpose();
+    EXPECT_GT(z(1), 0.0);
+  }
 }
 
 TEST(EnumerativeLcp, EmptyProblemIsSolved) {

@@ -50,41 +50,70 @@ TEST(LcpResidual, ZeroAtAnExactSolution) {
 }
 
 TEST(LcpResidual, HandExamples) {
+  // scaled = max_i |min(z_i, w_i)| / s_i with s_i = |q_i| + Σ_j |W_ij| |z_j|.
   const Eigen::Matrix2d W = Eigen::Vector2d(2.0, 4.0).asDiagonal();
   const Eigen::Vector2d q(-1.0, 2.0);
-  {  // z = (1, ¼): w = (1, 3), min = (1, ¼): ‖·‖∞ = 1, scaled by max(1, ‖q‖∞) = 2.
+  {  // z = (1, ¼): w = (1, 3), min = (1, ¼), s = (1 + 2, 2 + 1) = (3, 3).
     const auto r = lcp_residual(W, q, Eigen::Vector2d(1.0, 0.25));
     EXPECT_EQ(r.absolute, 1.0);
-    EXPECT_EQ(r.scaled, 0.5);
+    EXPECT_EQ(r.scaled, 1.0 / 3.0);
   }
-  {  // z = (−½, 0): w = (−2, 2), min = (−2, 0): a negative z is penalised by |min|.
+  {  // z = (−½, 0): w = (−2, 2), min = (−2, 0), s₁ = 1 + 1: a negative z is penalised by |min|.
     const auto r = lcp_residual(W, q, Eigen::Vector2d(-0.5, 0.0));
     EXPECT_EQ(r.absolute, 2.0);
     EXPECT_EQ(r.scaled, 1.0);
   }
-  {  // z = 0: w = q, min = (−1, 0).
+  {  // z = 0: w = q, min = (−1, 0), s₁ = |q₁| = 1: z = 0 is no solution at any scale.
     const auto r = lcp_residual(W, q, Eigen::Vector2d::Zero());
     EXPECT_EQ(r.absolute, 1.0);
-    EXPECT_EQ(r.scaled, 0.5);
+    EXPECT_EQ(r.scaled, 1.0);
   }
-  {  // Small q: no scaling below 1. W = [[1, 1], [0, 1]], q = (−¼, ⅛), z = (⅛, 0):
-     // w = (−⅛, ⅛), min = (−⅛, 0).
+  {  // Small q is not floored at 1. W = [[1, 1], [0, 1]], q = (−¼, ⅛), z = (⅛, 0):
+     // w = (−⅛, ⅛), min = (−⅛, 0), s₁ = ¼ + ⅛.
     Eigen::Matrix2d U;
     U << 1.0, 1.0, 0.0, 1.0;
     const auto r = lcp_residual(U, Eigen::Vector2d(-0.25, 0.125), Eigen::Vector2d(0.125, 0.0));
     EXPECT_EQ(r.absolute, 0.125);
-    EXPECT_EQ(r.scaled, 0.125);
+    EXPECT_EQ(r.scaled, 0.125 / 0.375);
   }
   {  // Off-diagonal coupling: W = [[2, 1], [1, 2]], q = (−3, −3), z = (1, 1): w = 0.
     Eigen::Matrix2d S;
     S << 2.0, 1.0, 1.0, 2.0;
     const auto r = lcp_residual(S, Eigen::Vector2d(-3.0, -3.0), Eigen::Vector2d(1.0, 1.0));
     EXPECT_EQ(r.absolute, 0.0);
-    // z = (1, 0): w = (−1, −2), min = (−1, −2).
+    EXPECT_EQ(r.scaled, 0.0);
+    // z = (1, 0): w = (−1, −2), min = (−1, −2), s = (3 + 2, 3 + 1).
     const auto r2 = lcp_residual(S, Eigen::Vector2d(-3.0, -3.0), Eigen::Vector2d(1.0, 0.0));
     EXPECT_EQ(r2.absolute, 2.0);
-    EXPECT_EQ(r2.scaled, 2.0 / 3.0);
+    EXPECT_EQ(r2.scaled, 0.5);
   }
+  {  // q = 0, z = 0: w = 0, residual 0 (0/0 is not a residual).
+    const auto r = lcp_residual(W, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+    EXPECT_EQ(r.scaled, 0.0);
+  }
+}
+
+TEST(LcpResidual, ScaledResidualIsScaleInvariant) {
+  // (W, c q, c z) has c times the absolute residual and the same scaled one, for every c > 0.
+  Eigen::Matrix2d S;
+  S << 2.0, 1.0, 1.0, 2.0;
+  const Eigen::Vector2d q(-3.0, 1.0), z(1.25, 0.5);
+  const auto ref = lcp_residual(S, q, z);
+  ASSERT_GT(ref.scaled, 0.0);
+  for (double c : {1e-12, 1e-6, 1.0, 1e6}) {
+    const auto r = lcp_residual(S, Eigen::Vector2d(c * q), Eigen::Vector2d(c * z));
+    EXPECT_NEAR(r.absolute, c * ref.absolute, 1e-15 * c) << c;
+    EXPECT_NEAR(r.scaled, ref.scaled, 1e-15) << c;
+  }
+}
+
+TEST(LcpResidual, EachComponentIsMeasuredAtItsOwnScale) {
+  // Two uncoupled contacts, one hitting at speed 1 and one creeping at 1e-11: dropping the
+  // creeping one's impulse (z₂ = 0) is a relative error of 1 in that component.
+  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d q(-1.0, -1e-11);
+  EXPECT_EQ(lcp_residual(I, q, Eigen::Vector2d(1.0, 0.0)).scaled, 1.0);
+  EXPECT_EQ(lcp_residual(I, q, Eigen::Vector2d(1.0, 1e-11)).scaled, 0.0);
 }
 
 TEST(LcpResidual, NaNInZIsInfinite) {
@@ -119,6 +148,16 @@ TEST(LcpResidual, InfinityInZIsInfinite) {
   const Eigen::Matrix<double, 1, 1> W(1.0), q(-1.0);
   EXPECT_EQ(lcp_residual(W, q, Eigen::Matrix<double, 1, 1>(inf)).absolute, inf);
   EXPECT_EQ(lcp_residual(W, q, Eigen::Matrix<double, 1, 1>(-inf)).absolute, inf);
+}
+
+TEST(LcpResidual, OverflowInWIsInfinite) {
+  // A diverged iterate: W z overflows in one component while the scale |W||z| overflows too
+  // (inf / inf must not come out as NaN, which would pass as "no larger than" any residual).
+  Eigen::Matrix2d W;
+  W << 1.0, -3.0, -3.0, 1.0;
+  const auto r = lcp_residual(W, Eigen::Vector2d(-1.0, -1.0), Eigen::Vector2d(2.8e307, 8.3e307));
+  EXPECT_EQ(r.absolute, inf);
+  EXPECT_EQ(r.scaled, inf);
 }
 
 TEST(LcpResidual, WorksOnExpressionsAndDynamicSizes) {

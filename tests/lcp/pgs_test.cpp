@@ -342,7 +342,10 @@ TEST(PgsLcp, InfeasibleProblemsAreNeverSolvedNorNaN) {
     const auto r = nsts::pgs_lcp<>{}.solve(W, q, z);
     EXPECT_EQ(r.status, lcp_status::iteration_limit);
     EXPECT_TRUE(z.allFinite());
-    EXPECT_GT(r.residual, 0.1);
+    // Some w_i ≤ −1 whatever z: the absolute residual stays ≥ 1, while the relative one falls
+    // like 1/‖z‖ as z drifts (5e-5 after the 10⁴ sweeps), far above the tolerance.
+    EXPECT_GE(nsts::lcp_residual(W, q, z).absolute, 1.0 - 1e-12);
+    EXPECT_GT(r.residual, 1e4 * nsts::pgs_lcp<>{}.tolerance);
   }
   {  // Symmetric indefinite with no solution: the iterates grow geometrically until w
      // overflows; the sweeps stop early and z = 0 comes back (W z + q stays finite).

@@ -26,31 +26,33 @@ namespace detail {
 struct bpp_iterate {
   Eigen::Array<bool, Eigen::Dynamic, 1> free;  ///< F: z_F = −W_FF⁻¹ q_F; off F z_i = 0
   Eigen::VectorXd z, w;                        ///< the iterate and w = W z + q
+  Eigen::VectorXd delta;                       ///< feasibility slack per index (see below)
 };
 
 /// Block principal pivoting on a problem of size `k` given by two operations:
 /// `solve_free(free, z)` sets z_F = −W_FF⁻¹ q_F and z = 0 off F (false: W_FF is singular), and
-/// `apply(z, w)` sets w = W z + q. An index is infeasible when z_i < −δ on F or w_i < −δ off
-/// it, δ = tolerance · max(1, ‖q‖∞) (the shared residual's scale). All infeasible indices
+/// `apply(z, w, δ)` sets w = W z + q and the slack δ_i = tolerance · (|q_i| + Σ_j |W_ij||z_j|)
+/// (the shared residual's componentwise scale). An index is infeasible when z_i < −δ_i on F or
+/// w_i < −δ_i off it. All infeasible indices
 /// switch sides while their count keeps falling, or for `trials` more iterations without
 /// progress; then only the largest one (Murty's rule), which terminates for every P-matrix.
-/// A block step also frees the binding indices off F (|w_i| ≤ δ): on a chain of contacts
+/// A block step also frees the binding indices off F (|w_i| ≤ δ_i): on a chain of contacts
 /// (tridiagonal W) the sign of w travels one index per iteration otherwise — a column pressed on
 /// every other contact took n/2 iterations, and takes 2 with it. Termination is kept: block steps
 /// only follow a fall of the infeasibility count or use up the `trials`, Murty's steps are
 /// unchanged (Júdice & Pires's argument).
 template <class SolveFree, class Apply>
-lcp_status block_pivoting(bpp_iterate& it, double delta, int trials_allowed, int max_iterations,
+lcp_status block_pivoting(bpp_iterate& it, int trials_allowed, int max_iterations,
                           int& iterations, SolveFree&& solve_free, Apply&& apply) {
   const Eigen::Index k = it.free.size();
   Eigen::Index best = k + 1;
   int trials = trials_allowed;
   for (iterations = 1; iterations <= max_iterations; ++iterations) {
     if (!solve_free(it.free, it.z)) return lcp_status::not_applicable;
-    apply(it.z, it.w);
+    apply(it.z, it.w, it.delta);
     Eigen::Index count = 0, last = -1;
     for (Eigen::Index i = 0; i < k; ++i) {
-      const bool bad = it.free(i) ? !(it.z(i) >= -delta) : !(it.w(i) >= -delta);
+      const bool bad = it.free(i) ? !(it.z(i) >= -it.delta(i)) : !(it.w(i) >= -it.delta(i));
       if (bad) {
         ++count;
         last = i;
@@ -68,10 +70,10 @@ lcp_status block_pivoting(bpp_iterate& it, double delta, int trials_allowed, int
       --trials;
     }
     for (Eigen::Index i = 0; i < k; ++i) {
-      const bool bad = it.free(i) ? !(it.z(i) >= -delta) : !(it.w(i) >= -delta);
+      const bool bad = it.free(i) ? !(it.z(i) >= -it.delta(i)) : !(it.w(i) >= -it.delta(i));
       if (bad && (block || i == last)) {
         it.free(i) = !it.free(i);
-      } else if (block && !it.free(i) && it.w(i) <= delta) {
+      } else if (block && !it.free(i) && it.w(i) <= it.delta(i)) {
         it.free(i) = true;  // binding off F (w_i ≈ 0): free it too, see below
       }
     }
@@ -130,10 +132,10 @@ Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> indices_where(const Mask& mask, E
 /// and time are allocated per call (dynamic sizes only: `max_size = dynamic`).
 ///
 /// **Tunables.** `tolerance` (scaled natural-map residual accepted as solved, also the
-/// feasibility slack δ = tolerance · max(1, ‖q‖∞)), `max_iterations` (factorizations),
+/// feasibility slack δ_i = tolerance · (|q_i| + Σ_j |W_ij||z_j|)), `max_iterations` (factorizations),
 /// `trials` (block iterations allowed without progress before Murty's rule). The status always
 /// comes from the shared lcp_residual of the returned z. Start: z = 0 at once when q ≥ 0
-/// (0 iterations, any W); otherwise F starts as {i : w_i ≤ δ} at the z given on entry
+/// (0 iterations, any W); otherwise F starts as {i : w_i ≤ δ_i} at the z given on entry
 /// (projected on z ≥ 0; z = 0 when it is empty or not finite): the constraints the warm start
 /// leaves binding or violated. At a solution that is its support plus its degenerate indices
 /// (one iteration); contacts that press without an impulse yet (a column of beads landing:
@@ -201,11 +203,12 @@ struct block_pivoting_lcp {
       for (Eigen::Index a = 0; a < nf; ++a) zz(f(a)) = x(a);
       return true;
     };
-    const auto apply = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& ww) {
+    const auto apply = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& ww, Eigen::VectorXd& dd) {
       ww.noalias() = Wd * zz + qd;
+      dd.noalias() = Wd.cwiseAbs() * zz.cwiseAbs();
+      dd = tolerance * (dd + qd.cwiseAbs());
     };
-    return finish(W, q, z, std::max(1.0, q.size() ? q.cwiseAbs().maxCoeff() : 0.0), solve_free,
-                  apply, rep);
+    return finish(W, q, z, solve_free, apply, rep);
   }
 
   /// Sparse W (column-major). On entry `z` may hold a warm start (size n) or be empty.
@@ -217,7 +220,7 @@ struct block_pivoting_lcp {
 
   /// The LCP restricted to A = {i : active(i)}: z_i = 0 and w_i unconstrained off A, i.e.
   /// `0 ≤ W_AA z_A + q_A ⊥ z_A ≥ 0` (the Moreau–Jean step of a sparse scene), with the residual
-  /// of the restricted problem scaled by max(1, ‖q_A‖∞). On exit z has size n and is zero off A.
+  /// of the restricted problem. On exit z has size n and is zero off A.
   template <class VecQ, class Mask, class VecZ>
   lcp_report solve_active(const Eigen::SparseMatrix<double>& W, const Eigen::MatrixBase<VecQ>& q,
                           const Mask& active, Eigen::MatrixBase<VecZ>& z) const {
@@ -326,10 +329,12 @@ struct block_pivoting_lcp {
       for (Eigen::Index b = 0; b < nf; ++b) zz(f(b)) = x(b);
       return true;
     };
-    const auto apply = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& ww) {
+    const auto apply = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& ww, Eigen::VectorXd& dd) {
       ww.noalias() = Wa * zz + qa;
+      dd.noalias() = Wa.cwiseAbs() * zz.cwiseAbs();
+      dd = tolerance * (dd + qa.cwiseAbs());
     };
-    rep = finish(Wa, qa, za, std::max(1.0, qa.cwiseAbs().maxCoeff()), solve_free, apply, rep);
+    rep = finish(Wa, qa, za, solve_free, apply, rep);
     return scatter(rep);
   }
 
@@ -339,7 +344,7 @@ struct block_pivoting_lcp {
   }
 
   template <class MatW, class VecQ, class VecZ, class SolveFree, class Apply>
-  lcp_report finish(const MatW& W, const VecQ& q, Eigen::MatrixBase<VecZ>& z, double scale,
+  lcp_report finish(const MatW& W, const VecQ& q, Eigen::MatrixBase<VecZ>& z,
                     SolveFree&& solve_free, Apply&& apply, lcp_report rep) const {
     if (q.size() == 0 || q.minCoeff() >= 0.0) {  // z = 0 solves, whatever W
       z.derived().setZero(q.size());
@@ -348,15 +353,14 @@ struct block_pivoting_lcp {
       rep.status = lcp_status::solved;
       return rep;
     }
-    // The start: F = {i : w_i ≤ δ} at the warm start z (projected on z ≥ 0; 0 when absent or
-    // not finite), see the class comment.
-    const double delta = tolerance * scale;
+    // The start: F = {i : w_i ≤ δ_i} at the warm start z (projected on z ≥ 0; 0 when absent
+    // or not finite), see the class comment.
     detail::bpp_iterate it;
     it.z.setZero(q.size());
     if (z.size() == q.size() && z.allFinite()) it.z = z.derived().cwiseMax(0.0);
-    apply(it.z, it.w);
-    it.free = it.w.array() <= delta;
-    const lcp_status s = detail::block_pivoting(it, delta, trials, max_iterations, rep.iterations,
+    apply(it.z, it.w, it.delta);
+    it.free = it.w.array() <= it.delta.array();
+    const lcp_status s = detail::block_pivoting(it, trials, max_iterations, rep.iterations,
                                                 solve_free, apply);
     if (s == lcp_status::solved && it.z.allFinite()) {
       z.derived() = it.z;

@@ -20,8 +20,8 @@ struct lcp_problem {
 };
 
 /// A backend's answer: `z`, `w = Mz + q`, the status, the iterations (pivots, sweeps, bases)
-/// and the shared natural-map residual of `z` (lcp_residual), absolute and scaled by
-/// `max(1, ‖q‖∞)`. `z` and `w` are always finite.
+/// and the shared natural-map residual of `z` (lcp_residual), absolute and componentwise
+/// relative. `z` and `w` are always finite.
 struct lcp_result {
   Eigen::VectorXd z;
   Eigen::VectorXd w;

@@ -51,7 +51,7 @@ double psor_incremental_residual(const VecZ& z, const VecW& w, const Active& act
 
 /// The PSOR sweeps. On entry `z` (size n, ≥ 0, zero off the active set) is the start, `w` holds
 /// `W z + q`, `inv_diag` the inverses of the (positive) diagonal entries, `scale` is
-/// max(1, ‖q_A‖∞). Callbacks: `axpy(i, delta, w)` adds `delta · W(:, i)` to w; `refresh(z, w)`
+/// ‖q_A‖∞ (the prefilter below is tested against tolerance · scale). Callbacks: `axpy(i, delta, w)` adds `delta · W(:, i)` to w; `refresh(z, w)`
 /// recomputes `w = W z + q`; `confirm(z)` returns the scaled shared residual (lcp_residual) of z.
 /// Stops when `confirm` accepts z, after `max_iterations` sweeps, or when a value overflows
 /// (divergence); `sweeps` is the number of sweeps done. The caller takes the final status from
@@ -123,9 +123,10 @@ void projected_warm_start(Eigen::MatrixBase<VecZ>& z, Eigen::Index n) {
 /// with W_ii ≤ 0). Otherwise from the warm start `z` when it has size n and is finite
 /// (projected onto z ≥ 0), else from z = 0.
 ///
-/// **Stopping.** After every sweep the natural-map residual ‖min(z, w)‖∞ / max(1, ‖q‖∞) of the
+/// **Stopping.** After every sweep the natural-map residual ‖min(z, w)‖∞ / ‖q‖∞ of the
 /// iterate is read off the incrementally maintained `w = W z + q` (O(n), no mat-vec); when it is
-/// within `tolerance` the shared residual lcp_residual (a fresh mat-vec) confirms it. The status
+/// within `tolerance` the shared residual lcp_residual (a fresh mat-vec; componentwise relative,
+/// so it may ask for more sweeps when components of very different sizes coexist) confirms it. The status
 /// is `solved` exactly when that shared residual of the returned z is within `tolerance`.
 /// `iterations` counts sweeps.
 ///
@@ -213,7 +214,7 @@ struct pgs_lcp {
     const auto all = [](Eigen::Index) { return true; };
     const auto axpy = [&](Eigen::Index i, double delta, auto& ww) { ww += delta * W.col(i); };
     const auto confirm = [&](const auto& zz) { return lcp_residual(W, q, zz).scaled; };
-    const double scale = std::max(1.0, q.cwiseAbs().maxCoeff());
+    const double scale = q.cwiseAbs().maxCoeff();
     detail::psor_sweeps(p, z, w, inv_diag, all, scale, axpy, refresh, confirm, rep.iterations);
     rep.residual = lcp_residual(W, q, z).scaled;
     if (!std::isfinite(rep.residual)) {  // diverged until W z + q overflows: give back z = 0

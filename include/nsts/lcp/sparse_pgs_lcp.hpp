@@ -37,6 +37,15 @@ struct active_rows_operator {
       if (!active(i)) y(i) = 0.0;
     return y;
   }
+
+  /// |W| |z| with the rows off A zeroed (the scale of the shared residual).
+  template <class VecZ>
+  Eigen::VectorXd abs_product(const Eigen::MatrixBase<VecZ>& z) const {
+    Eigen::VectorXd y = W.cwiseAbs() * z.cwiseAbs();
+    for (Eigen::Index i = 0; i < y.size(); ++i)
+      if (!active(i)) y(i) = 0.0;
+    return y;
+  }
 };
 
 }  // namespace detail
@@ -54,7 +63,7 @@ struct active_rows_operator {
 /// `solve_active` solves the LCP restricted to the indices A = {i : active(i)}: z_i = 0 and w_i
 /// unconstrained for i ∉ A, i.e. `0 ≤ W_AA z_A + q_A ⊥ z_A ≥ 0`, sweeping only over A and
 /// forming no submatrix (the Moreau–Jean step of a scene with 10⁵ contacts); its residual is
-/// the shared one of the restricted problem, scaled by max(1, ‖q_A‖∞). Only W_ii for i ∈ A must
+/// the shared one of the restricted problem (rows off A dropped). Only W_ii for i ∈ A must
 /// be positive. The guarantees of pgs_lcp apply to W_AA.
 ///
 /// Failure reporting as pgs_lcp (`bad_input` for bad tunables or non-finite W or q anywhere;
@@ -187,7 +196,7 @@ struct sparse_pgs_lcp {
     const auto axpy = [&](Eigen::Index i, double delta, Eigen::VectorXd& ww) {
       for (inner_iterator it(W, i); it; ++it) ww(it.row()) += delta * it.value();
     };
-    detail::psor_sweeps(p, z, w, inv_diag, active, std::max(1.0, qmax), axpy, refresh,
+    detail::psor_sweeps(p, z, w, inv_diag, active, qmax, axpy, refresh,
                         shared_residual, rep.iterations);
     rep.residual = shared_residual(z);
     if (!std::isfinite(rep.residual)) {  // diverged until W z + q overflows: give back z = 0
