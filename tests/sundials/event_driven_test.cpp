@@ -82,6 +82,39 @@ TEST(EventDriven, CountersAddUp) {
   EXPECT_EQ(r.work.critical_windows, 0);
 }
 
+// Output times come from CVODE's dense output and cost nothing: the ball through its
+// accumulation and at rest (rest heuristic, its closed contact's root function λ needs a force
+// evaluation) on a 1/64 and a 2⁻¹⁰ grid takes the same CVODE steps and the same evaluations,
+// and agrees at the common output times to the interpolation's accuracy. (Driven with
+// CV_NORMAL it took 522 and 2,371 evaluations: CVODE checks the roots at every output time.)
+TEST(EventDriven, OutputGridDoesNotChangeTheWork) {
+  event_driven_parameters p;
+  p.atol = p.rtol = 1e-6;
+  p.rest_heuristic = true;
+  nsts::integrate_result res[2];
+  nsts::trajectory<1> traj[2];
+  long steps[2];
+  const double grid[2] = {1.0 / 64, 1.0 / 1024};
+  for (int k = 0; k < 2; ++k) {
+    event_driven<ball_model> s(ball(), p);
+    state<1> x = at(0.0, 1.0, 0.0);
+    res[k] = nsts::integrate_event_driven(s, x, 5.0, grid[k], traj[k]);
+    ASSERT_TRUE(res[k].ok()) << nsts::to_string(res[k].status);
+    ASSERT_TRUE(s.closed_contacts()(0));
+    steps[k] = s.steps();
+  }
+  EXPECT_EQ(steps[0], steps[1]);
+  EXPECT_EQ(res[0].work.force_evaluations, res[1].work.force_evaluations);
+  EXPECT_EQ(res[0].work.lcp_solves, res[1].work.lcp_solves);
+  ASSERT_EQ(traj[1].size(), 16 * (traj[0].size() - 1) + 1);
+  double d = 0.0;
+  for (std::size_t i = 0; i < traj[0].size(); ++i) {
+    EXPECT_EQ(traj[0].times()[i], traj[1].times()[16 * i]);
+    d = std::max(d, std::abs(traj[0].positions()[i](0) - traj[1].positions()[16 * i](0)));
+  }
+  EXPECT_LT(d, 1e-12);
+}
+
 TEST(EventDriven, CvodeFailureIsReportedWithTheLastConsistentState) {
   event_driven_parameters p;
   p.max_steps = 2;  // far too few for one output interval

@@ -53,8 +53,8 @@ struct event_driven_parameters {
   double atol = 1e-10;
   /// Largest CVODE step (CVodeSetMaxStep), > 0; +∞ (the default) for none.
   double max_step = std::numeric_limits<double>::infinity();
-  /// ≥ 1: CVODE steps allowed between two returns (an output time or an event,
-  /// CVodeSetMaxNumSteps); more ends the run with step_status::ode_solver_failed.
+  /// ≥ 1: CVODE steps allowed between two returns (an output time or an event); more ends the
+  /// run with step_status::ode_solver_failed (last_cvode_flag() = CV_TOO_MUCH_WORK).
   long max_steps = 100000;
   /// ≥ 1: events (impacts and contact changes) allowed in one run; one more ends it with
   /// step_status::event_accumulation (a run this long is treated as a likely accumulation).
@@ -131,9 +131,11 @@ struct event_driven_parameters {
 /// closes the contact there and carries on.
 ///
 /// Interface: `advance_to(x, t_out)` integrates from the state x (t = x.t) to t_out, crossing
-/// every event in between, and returns the state at t_out (CVODE's dense output: it steps past
-/// t_out and interpolates, so output times do not constrain the steps); consecutive calls
-/// continue one CVODE integration. `set_stop_time(T)` forbids stepping past T
+/// every event in between, and returns the state at t_out (CVODE in one-step mode and its dense
+/// output: it steps past t_out and interpolates, so output times neither constrain the steps
+/// nor cost evaluations); consecutive calls continue one CVODE integration. With a stop time
+/// (integrate_event_driven sets T) the steps do not depend on the output times at all; without
+/// one, CVODE's first step after an event is bounded by the distance to the next t_out. `set_stop_time(T)` forbids stepping past T
 /// (CVodeSetStopTime), for forces undefined beyond. Drive it with integrate_event_driven.
 ///
 /// Work (step_result::work, per call): `force_evaluations` counts every evaluation of
@@ -431,6 +433,7 @@ class event_driven {
       detail::require(std::isfinite(x.t), "x.t", x.t, "must be finite");
       events_ = 0;
       short_events_ = 0;
+      pending_root_ = false;
       impact_times_.clear();
       last_event_t_ = -std::numeric_limits<double>::infinity();
       closed_.setConstant(ops_.contacts(), false);
@@ -443,38 +446,65 @@ class event_driven {
       if (st != step_status::success) return st;
       x = s;
     }
+    // CVODE runs in one-step mode; an output time it has stepped past comes from its dense
+    // output (CVodeGetDky, no evaluation). CV_NORMAL would also interpolate, but it checks the
+    // root functions at every output time, and the root function of a closed contact (λ) costs
+    // a force evaluation: the ball at rest took 2 per output time. CVODE's own mxstep test
+    // counts steps per call, one here: max_steps is counted in this loop instead.
+    long steps = 0;
     for (;;) {
-      if (t_out - cur_.t <= 4.0 * eps * std::max(1.0, std::abs(t_out))) {
+      if (pending_root_ && root_state_.t <= t_out) {
+        // A root CVODE found beyond an earlier output time: the event comes now.
+        pending_root_ = false;
+        state_type s = root_state_;
+        const step_status st = resolve(s, root_touching_, true);
+        x = cur_;
+        if (st != step_status::success) return st;
+        steps = 0;
+        continue;
+      }
+      if (!needs_reinit_ && t_out <= cvode_t_) {
+        const step_status st = interpolate(t_out);
+        x = cur_;
+        return st;
+      }
+      if (needs_reinit_ && t_out - cur_.t <= 4.0 * eps * std::max(1.0, std::abs(t_out))) {
         x = cur_;
         x.t = t_out;  // below CVODE's resolution: the state does not change
-        if (t_out != cur_.t) {
-          cur_.t = t_out;
-          needs_reinit_ = true;
-        }
+        if (t_out != cur_.t) cur_.t = t_out;
         return step_status::success;
       }
       if (needs_reinit_) reinit();
+      if (steps >= p_.max_steps) {
+        last_flag_ = CV_TOO_MUCH_WORK;
+        message_ = "nsts::event_driven: at t = " + detail::format_value(cvode_t_) + ", mxstep = " +
+                   std::to_string(p_.max_steps) + " CVODE steps taken (max_steps) before t_out = " +
+                   detail::format_value(t_out);
+        x = cur_;
+        return step_status::ode_solver_failed;
+      }
+      ++steps;
       sunrealtype tret = cur_.t;
       rhs_failure_ = step_status::success;
-      const int flag = CVode(mem_, t_out, y_, &tret, CV_NORMAL);
+      // In one-step mode tout only bounds CVODE's first step after a (re)initialization: the
+      // stop time, when set, so that the step sequence does not depend on the output grid.
+      const double horizon = has_stop_time_ && stop_time_ > t_out ? stop_time_ : t_out;
+      const int flag = CVode(mem_, horizon, y_, &tret, CV_ONE_STEP);
       last_flag_ = flag;
       if (flag < 0) {
         x = cur_;
         return map_flag(flag);
       }
+      sunrealtype tn = tret;
+      CVodeGetCurrentTime(mem_, &tn);
+      cvode_t_ = tn;
+      if (flag != CV_ROOT_RETURN) continue;  // a step (or the stop time) reached: go on
       const Eigen::Index n = ops_.dofs();
       const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y_), 2 * n);
       state_type s;
       s.t = tret;
       s.q = Y.head(n);
       s.v = Y.tail(n);
-      if (flag != CV_ROOT_RETURN) {
-        s.t = t_out;
-        cur_ = s;
-        lambda_stale_ = true;  // computed on request (multiplier()), not at every output time
-        x = cur_;
-        return step_status::success;
-      }
       contact_mask touching(ops_.contacts());
       {
         std::vector<int> info(static_cast<std::size_t>(ops_.contacts()), 0);
@@ -483,10 +513,36 @@ class event_driven {
           touching(k) = info[static_cast<std::size_t>(k)] != 0;
         }
       }
+      if (tret > t_out) {
+        // The root lies beyond t_out, inside the step just taken: t_out first.
+        pending_root_ = true;
+        root_state_ = s;
+        root_touching_ = touching;
+        const step_status st = interpolate(t_out);
+        x = cur_;
+        return st;
+      }
       const step_status st = resolve(s, touching, true);
       x = cur_;
       if (st != step_status::success) return st;
+      steps = 0;  // an event is a return too (max_steps counts between two)
     }
+  }
+
+  // cur_ ← CVODE's dense output at t (inside its last step), x.t = t exactly.
+  step_status interpolate(double t) {
+    const int flag = CVodeGetDky(mem_, t, 0, y_);
+    if (flag != CV_SUCCESS) {
+      last_flag_ = flag;
+      return step_status::ode_solver_failed;
+    }
+    const Eigen::Index n = ops_.dofs();
+    const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y_), 2 * n);
+    cur_.t = t;
+    cur_.q = Y.head(n);
+    cur_.v = Y.tail(n);
+    lambda_stale_ = true;  // computed on request (multiplier()), not at every output time
+    return step_status::success;
   }
 
   // Handles an event at s (touching: the contacts whose root function fired, or that touch at
@@ -642,6 +698,7 @@ class event_driven {
     Y.head(n) = cur_.q;
     Y.tail(n) = cur_.v;
     CVodeReInit(mem_, cur_.t, y_);
+    cvode_t_ = cur_.t;
     CVodeSetInitStep(mem_, first_step_);
     if (has_stop_time_ && stop_time_ > cur_.t) CVodeSetStopTime(mem_, stop_time_);
     if (ops_.contacts() > 0) {
@@ -688,6 +745,10 @@ class event_driven {
   state_type cur_;
   bool initialized_ = false;
   bool needs_reinit_ = true;
+  double cvode_t_ = 0.0;        // CVODE's internal time (the end of its last step)
+  bool pending_root_ = false;   // a root beyond the last output time, not yet resolved
+  state_type root_state_;
+  contact_mask root_touching_;
   double first_step_ = 0.0;
   bool has_stop_time_ = false;
   double stop_time_ = 0.0;
