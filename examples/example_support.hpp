@@ -61,6 +61,7 @@ struct run_options {
   double atol = 1e-6;   ///< adaptive Moreau: absolute tolerance (also the guard's threshold);
                         ///< event-driven: CVODE's absolute tolerance
   double rtol = 1e-6;   ///< adaptive Moreau, event-driven: relative tolerance
+  int p = 0;  ///< adaptive Moreau: 0 = the paper's p = 0 everywhere, 1 = p = 1 on steps without events
   bool rest_heuristic = false;  ///< event-driven: close the contact when impacts accumulate
 };
 
@@ -97,7 +98,7 @@ inline bool is_event_driven(const run_options& o) { return o.integrator == "even
 // After parsing: --atol / --rtol only mean something to the adaptive and event-driven
 // integrators, --rest-heuristic to the event-driven one, which needs the sundials component.
 inline void check_tolerances(const run_options& o, const CLI::Option* atol, const CLI::Option* rtol,
-                             const CLI::Option* heuristic) {
+                             const CLI::Option* heuristic, const CLI::Option* order) {
   if (is_event_driven(o) && !have_event_driven) {
     throw CLI::ValidationError("--integrator",
                                "event-driven: not available, this build has no SUNDIALS "
@@ -105,6 +106,11 @@ inline void check_tolerances(const run_options& o, const CLI::Option* atol, cons
   }
   if (!is_event_driven(o) && heuristic->count() > 0) {
     throw CLI::ValidationError("--rest-heuristic", "only for --integrator event-driven");
+  }
+  if (!is_adaptive(o) && order->count() > 0) {
+    throw CLI::ValidationError("--p", order->as<std::string>() +
+                                          ": only for --integrator adaptive-moreau or "
+                                          "adaptive-moreau-paper");
   }
   if (is_adaptive(o) || is_event_driven(o)) return;
   for (const CLI::Option* opt : {atol, rtol}) {
@@ -166,9 +172,15 @@ inline void add_run_options(CLI::App& app, run_options& o) {
   const CLI::Option* heuristic = app.add_flag(
       "--rest-heuristic", o.rest_heuristic,
       "event-driven: when impacts accumulate, close the contact and go on (else stop, exit 1)");
-  app.parse_complete_callback([&o, atol, rtol, heuristic] {
+  const CLI::Option* order =
+      app.add_option("--p", o.p,
+                     "adaptive Moreau: local order p of the step-size controller, 0 (the "
+                     "paper's, every step) or 1 (p = 1 on steps without an event, 0 on the others)")
+          ->check(CLI::IsMember({0, 1}))
+          ->capture_default_str();
+  app.parse_complete_callback([&o, atol, rtol, heuristic, order] {
     check_tableau(o);
-    check_tolerances(o, atol, rtol, heuristic);
+    check_tolerances(o, atol, rtol, heuristic, order);
   });
   app.add_option("--theta", o.theta, "theta of the theta-method, in [0, 1]")
       ->check(unit_interval())
@@ -227,7 +239,7 @@ void with_rk_stepper(const Model& model, const run_options& o, F&& f) {
 /// (L1 and uniform norms of q and v on the grid, Hausdorff distance of q's graphs). The
 /// RK–Moreau integrators add `tableau=`, `C=` after the integrator and their counters
 /// (rk_steps, rejected_steps, event_location_steps, critical_windows) at the end. The adaptive
-/// integrators (integrate_adaptive from h0 = --h) add `atol=`, `rtol=`, `guard=` after the
+/// integrators (integrate_adaptive from h0 = --h) add `atol=`, `rtol=`, `guard=`, `p=` after the
 /// integrator and `rejected_steps`, the smallest and largest accepted step and the most
 /// negative gap on the grid (`min_q`) at the end. The event-driven integrator
 /// (integrate_event_driven, output grid of spacing --h) adds `atol=`, `rtol=`, `heuristic=`
@@ -270,6 +282,7 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
     ap.atol = o.atol;
     ap.rtol = o.rtol;
     ap.guard = o.integrator == "adaptive-moreau";
+    ap.p1_without_events = o.p == 1;
     nsts::adaptive_moreau<Model> stepper(model, ap);
     if (csv_file.is_open()) {
       nsts::csv_writer writer(csv_file);
@@ -321,8 +334,8 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
   }
   if (is_adaptive(o)) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, " atol=%.17g rtol=%.17g guard=%d", o.atol, o.rtol,
-                  o.integrator == "adaptive-moreau" ? 1 : 0);
+    std::snprintf(buf, sizeof buf, " atol=%.17g rtol=%.17g guard=%d p=%d", o.atol, o.rtol,
+                  o.integrator == "adaptive-moreau" ? 1 : 0, o.p);
     rk_head = buf;
     const auto& t = traj.times();
     double h_lo = nan, h_hi = nan;

@@ -67,9 +67,9 @@ nsts_example_test(oscillator_tableau_without_rk linear_oscillator 2 "--tableau.*
                   --tableau radau5)
 nsts_example_test(ball_bad_window_constant bouncing_ball 2 "--C.*0" --integrator rk-moreau --C 0)
 
-# Adaptive Moreau (SPEC §5): the guarded rule reaches q_L1 ~ 5e-6 on the ball at tol 1e-6; the
-# paper's rule stalls near 3e-2 with a deep accepted penetration; tolerances are checked and
-# belong to the adaptive integrators only.
+# Adaptive Moreau (SPEC §5): the guarded rule reaches q_L1 ~ 5e-6 on the ball at tol 1e-6 (2e-6
+# with --p 1); the paper's rule stalls near 3e-2 with a deep accepted penetration; tolerances
+# and --p are checked and belong to the adaptive integrators only.
 nsts_example_test(ball_adaptive_moreau bouncing_ball 0
                   "integrator=adaptive-moreau atol=.* guard=1 .*status=success .*err_q_L1=[0-9.]+e-0[6-9] .*rejected_steps=[1-9]"
                   --integrator adaptive-moreau --atol 1e-6 --rtol 1e-6 --h 0.001)
@@ -79,6 +79,12 @@ nsts_example_test(ball_adaptive_moreau_paper bouncing_ball 0
 nsts_example_test(oscillator_adaptive_moreau linear_oscillator 0
                   "integrator=adaptive-moreau .*status=success .*err_q_L1=[0-9.]+e-0[4-6]"
                   --integrator adaptive-moreau --atol 1e-5 --rtol 1e-5 --f -1)
+nsts_example_test(ball_adaptive_moreau_p1 bouncing_ball 0
+                  "integrator=adaptive-moreau .*guard=1 p=1 .*status=success .*err_q_L1=[0-9.]+e-0[6-9]"
+                  --integrator adaptive-moreau --atol 1e-6 --rtol 1e-6 --h 0.001 --p 1)
+nsts_example_test(ball_bad_p bouncing_ball 2 "--p.*2" --integrator adaptive-moreau --p 2)
+nsts_example_test(ball_p_without_adaptive bouncing_ball 2 "--p.*only for --integrator adaptive"
+                  --p 1)
 nsts_example_test(ball_adaptive_csv bouncing_ball 0 "status=success.*CSV t,q,v 0,1,0 rows"
                   --integrator adaptive-moreau --atol 1e-4 --csv ball_adaptive.csv)
 nsts_example_test(ball_bad_atol bouncing_ball 2 "--atol.*0" --integrator adaptive-moreau --atol 0)
