@@ -409,7 +409,7 @@ auto chain_model() {
 }
 
 template <int N, class Model>
-nsts::trajectory<N> run_chain(const Model& model) {
+nsts::trajectory<N> run_chain(const Model& model, double T = 3.0) {
   adaptive_moreau_parameters p;
   p.atol = 1e-5;
   p.rtol = 1e-5;
@@ -420,17 +420,22 @@ nsts::trajectory<N> run_chain(const Model& model) {
   x.q << 0.5, 0.8, 1.2;
   x.v << 0.0, -1.0, 0.5;
   nsts::trajectory<N> traj;
-  const auto res = nsts::integrate_adaptive(st, x, 3.0, 1e-3, traj);
+  const auto res = nsts::integrate_adaptive(st, x, T, 1e-3, traj);
   EXPECT_TRUE(res.ok()) << nsts::to_string(res.status);
-  EXPECT_EQ(x.t, 3.0);
+  EXPECT_EQ(x.t, T);
   EXPECT_GT(res.work.lcp_solves, 10);
   EXPECT_GT(res.work.rejected_steps, 0);
   return traj;
 }
 
+// Over [0, 1]: the chain's impacts amplify round-off (measured: changing q₀ by 1e-15 changes q
+// by 1e-13 at t = 0.2, 1e-10 at 0.55, 1e-6 at 1.5 and 1e-2 at 2, with a different number of
+// accepted steps by t = 3), and Eigen's fixed- and dynamic-size kernels round differently (the
+// two runs first differ by more than 1e-14 at t = 1.19), so agreement to 1e-12 means the same
+// algorithm only before that.
 TEST(AdaptiveMoreau, FixedAndDynamicSizesAgree) {
-  const auto a = run_chain<3>(chain_model<3, 2>());
-  const auto b = run_chain<nsts::dynamic>(chain_model<nsts::dynamic, nsts::dynamic>());
+  const auto a = run_chain<3>(chain_model<3, 2>(), 1.0);
+  const auto b = run_chain<nsts::dynamic>(chain_model<nsts::dynamic, nsts::dynamic>(), 1.0);
   ASSERT_EQ(a.size(), b.size());
   double d = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {

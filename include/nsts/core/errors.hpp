@@ -27,46 +27,69 @@ inline std::string format_value(double value) {
   return os.str();
 }
 
+// The throwing halves of the checks below: out of line and cold, so that a check on a hot path
+// (every step checks h and the state) is a comparison and a branch, and the function around it
+// stays small enough to inline (an inlined throw — string building, the exception object — kept
+// Moreau–Jean's step out of line and cost a third of a 1-DOF step).
+#if defined(__GNUC__)
+#define NSTS_COLD __attribute__((cold, noinline))
+#else
+#define NSTS_COLD
+#endif
+
+[[noreturn]] NSTS_COLD inline void throw_requirement(const char* parameter, double value,
+                                                     const char* requirement) {
+  throw invalid_argument(std::string(parameter) + " = " + format_value(value) + ": " +
+                         requirement);
+}
+
+[[noreturn]] NSTS_COLD inline void throw_range(const char* parameter, double value, double lo,
+                                               double hi) {
+  throw invalid_argument(std::string(parameter) + " = " + format_value(value) + ": must lie in [" +
+                         format_value(lo) + ", " + format_value(hi) + "]");
+}
+
+[[noreturn]] NSTS_COLD inline void throw_size(const char* parameter, long actual, long expected) {
+  throw invalid_argument(std::string(parameter) + " has size " + std::to_string(actual) +
+                         ", expected " + std::to_string(expected));
+}
+
+[[noreturn]] NSTS_COLD inline void throw_not_finite(const char* parameter, Eigen::Index i,
+                                                    double value) {
+  throw invalid_argument(std::string(parameter) + "[" + std::to_string(i) +
+                         "] = " + format_value(value) + ": must be finite");
+}
+
+#undef NSTS_COLD
+
 /// Throws nsts::invalid_argument "<parameter> = <value>: <requirement>" unless `ok`.
 inline void require(bool ok, const char* parameter, double value, const char* requirement) {
-  if (!ok) {
-    throw invalid_argument(std::string(parameter) + " = " + format_value(value) + ": " +
-                           requirement);
-  }
+  if (!ok) throw_requirement(parameter, value, requirement);
 }
 
 /// Throws unless `value` lies in [lo, hi] (and is not NaN).
 inline void require_in_range(const char* parameter, double value, double lo, double hi) {
-  if (!(value >= lo && value <= hi)) {
-    throw invalid_argument(std::string(parameter) + " = " + format_value(value) +
-                           ": must lie in [" + format_value(lo) + ", " + format_value(hi) + "]");
-  }
+  if (!(value >= lo && value <= hi)) throw_range(parameter, value, lo, hi);
 }
 
 /// Throws unless `value` is finite and strictly positive.
 inline void require_positive(const char* parameter, double value) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    throw invalid_argument(std::string(parameter) + " = " + format_value(value) +
-                           ": must be finite and > 0");
+    throw_requirement(parameter, value, "must be finite and > 0");
   }
 }
 
 /// Throws unless a dimension matches the expected one.
 inline void require_size(const char* parameter, long actual, long expected) {
-  if (actual != expected) {
-    throw invalid_argument(std::string(parameter) + " has size " + std::to_string(actual) +
-                           ", expected " + std::to_string(expected));
-  }
+  if (actual != expected) throw_size(parameter, actual, expected);
 }
 
 /// Throws unless every coefficient of `x` is finite.
 template <class Derived>
 void require_finite(const char* parameter, const Eigen::MatrixBase<Derived>& x) {
   for (Eigen::Index i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x.derived().coeff(i))) {
-      throw invalid_argument(std::string(parameter) + "[" + std::to_string(i) +
-                             "] = " + format_value(x.derived().coeff(i)) + ": must be finite");
-    }
+    const double xi = x.derived().coeff(i);
+    if (!std::isfinite(xi)) throw_not_finite(parameter, i, xi);
   }
 }
 

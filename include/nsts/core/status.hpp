@@ -66,9 +66,12 @@ struct work_counters {
 
 /// Result of one step of a one-step integrator.
 struct step_result {
+  // (Member order: no padding. With a hole between members GCC clears the whole object as one
+  // block, a `rep stos` of 88 bytes costing ~10 ns — most of a 1-DOF step; without one it
+  // stores the fields, or drops them when they are never read.)
   step_status status = step_status::success;
-  work_counters work;
   int active_contacts = 0;  ///< contacts in the step's LCP (predicted gap ḡ ≤ 0)
+  work_counters work;
   bool ok() const noexcept { return status == step_status::success; }
 };
 

@@ -130,6 +130,8 @@ class moreau_jean {
   static constexpr bool lti_has_C = Model::is_lti && detail::force_has_damping<force_type>();
   static constexpr bool lti_has_K = Model::is_lti && detail::force_has_stiffness<force_type>();
   static constexpr bool lti_mhat_is_m = !lti_has_C && !lti_has_K;
+  static constexpr bool lti_constant_load =
+      Model::is_lti && detail::force_load_is_constant<force_type>();
   // Sparse constraints (many contacts): sparse M⁻¹H and W, LCP on the active set in place.
   static constexpr bool sparse = detail::is_sparse_constraints<typename Model::constraints_type>();
   static_assert(!sparse || (Model::is_lti && lti_mhat_is_m &&
@@ -161,6 +163,7 @@ class moreau_jean {
       for (Eigen::Index j = 0; j < MinvH_.outerSize(); ++j)
         for (typename minvh_type::InnerIterator e(MinvH_, j); e; ++e) e.valueRef() /= masses(e.row());
       W_ = (H.transpose() * MinvH_).pruned();
+      prepare_free_map(h, q);
       cached_h_ = h;
       return;
     }
@@ -175,7 +178,24 @@ class moreau_jean {
       MinvH_ = mhat_solve(H, q);
       W_ = H.transpose() * MinvH_;
     }
+    prepare_free_map(h, q);
     cached_h_ = h;
+  }
+
+  // The free velocity of the LTI step is affine in (v, q) with constant coefficients,
+  //     v_free = v + h M̂⁻¹ (f(t + θh) − C v − K (q + hθ v)) = B v + D q + a,
+  //     B = I − h M̂⁻¹ (C + hθ K),  D = −h M̂⁻¹ K,  a = h M̂⁻¹ f  (when f is constant),
+  // computed here once per h: a step is then two mat-vecs and no solve.
+  void prepare_free_map(double h, const vector_type& q) {
+    const Eigen::Index n = q.size();
+    if constexpr (lti_has_C || lti_has_K) {
+      matrix_nn S = matrix_nn::Zero(n, n);
+      if constexpr (lti_has_C) S += model_.force().damping();
+      if constexpr (lti_has_K) S += (h * p_.theta) * model_.force().stiffness();
+      B_ = matrix_nn::Identity(n, n) - h * mhat_solve(S, q);
+      if constexpr (lti_has_K) D_ = -h * mhat_solve(model_.force().stiffness(), q);
+    }
+    if constexpr (lti_constant_load) a_ = h * mhat_solve(model_.force().load(0.0), q);
   }
 
   void step_lti(const state_type& x, double h, state_type& next, contact_vector& P,
@@ -184,13 +204,13 @@ class moreau_jean {
     const auto& H = model_.constraints().jacobian();
     const auto& rho = model_.impact_law().restitution();
     const double th = p_.theta;
-    vector_type v_free = x.v;
-    if constexpr (force_type::has_load || lti_has_C || lti_has_K) {
-      vector_type rhs = vector_type::Zero(x.q.size());
-      if constexpr (force_type::has_load) rhs += model_.force().load(x.t + th * h);
-      if constexpr (lti_has_C) rhs -= model_.force().damping() * x.v;
-      if constexpr (lti_has_K) rhs -= model_.force().stiffness() * (x.q + h * th * x.v);
-      v_free += mhat_solve(h * rhs, x.q);
+    vector_type v_free = x.v;  // = B v + D q + a (prepare_free_map)
+    if constexpr (lti_has_C || lti_has_K) v_free = B_ * x.v;
+    if constexpr (lti_has_K) v_free += D_ * x.q;
+    if constexpr (lti_constant_load) {
+      v_free += a_;
+    } else if constexpr (force_type::has_load) {
+      v_free += mhat_solve(vector_type(h * model_.force().load(x.t + th * h)), x.q);
     }
     r.work.force_evaluations = 1;
     const contact_vector Uk = H.transpose() * x.v;
@@ -291,6 +311,10 @@ class moreau_jean {
   std::conditional_t<lti_mhat_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu_{};
   minvh_type MinvH_;
   delassus_type W_;
+  // The free-velocity map of prepare_free_map (empty placeholders when unused).
+  std::conditional_t<lti_has_C || lti_has_K, matrix_nn, char> B_{};
+  std::conditional_t<lti_has_K, matrix_nn, char> D_{};
+  std::conditional_t<lti_constant_load, vector_type, char> a_{};
 };
 
 }  // namespace nsts

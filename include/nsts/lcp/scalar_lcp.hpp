@@ -2,7 +2,9 @@
 /// @file
 /// Closed-form LCP backend for one contact.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nsts/lcp/lcp_result.hpp>
 
 namespace nsts {
@@ -44,11 +46,24 @@ struct scalar_lcp {
       z.coeffRef(0) = 0.0;
       rep.status = lcp_status::no_solution;
     }
-    rep.residual = lcp_residual(W, q, z).scaled;
+    rep.residual = residual(w, b, z.coeff(0));
     if (rep.status == lcp_status::solved && !(rep.residual <= tolerance)) {
       rep.status = lcp_status::no_solution;
     }
     return rep;
+  }
+
+ private:
+  // lcp_residual(W, q, z).scaled for n = 1, written out (the generic one is a loop over
+  // bounded vectors, not inlined: a fifth of a 1-DOF Moreau–Jean step).
+  static double residual(double W, double q, double z) noexcept {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double w = W * z + q;
+    const double r = std::abs(std::min(z, w));
+    if (!(std::abs(w) < inf) || !(r < inf)) return inf;
+    if (r == 0.0) return 0.0;
+    const double s = std::abs(q) + std::abs(W) * std::abs(z);
+    return s > 0.0 ? r / s : inf;
   }
 };
 

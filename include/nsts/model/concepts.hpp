@@ -128,6 +128,22 @@ constexpr bool check_impact_law() {
 
 namespace nsts::detail {
 
+template <class F, class = void>
+struct load_is_constant_member : std::false_type {};
+template <class F>
+struct load_is_constant_member<F, std::void_t<decltype(F::load_is_constant)>>
+    : std::bool_constant<F::load_is_constant> {};
+
+/// Whether a linear force's load f(t) is a constant (the policy says so with
+/// `static constexpr bool load_is_constant = true`; false when it does not say).
+template <class F>
+constexpr bool force_load_is_constant() {
+  if constexpr (F::is_linear) {
+    if constexpr (F::has_load) return load_is_constant_member<F>::value;
+  }
+  return false;
+}
+
 /// Whether a force may depend on v (true unless it is linear without damping).
 template <class F>
 constexpr bool force_has_damping() {

@@ -18,6 +18,22 @@ namespace nsts::detail {
 template <int MaxActive, class Backend, class MatW, class VecB, class Mask, class VecZ>
 bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, const Mask& active,
                       VecZ& z, work_counters& work, int& active_count) {
+  if constexpr (VecB::SizeAtCompileTime == 1) {
+    // One contact: no index list, no extraction (the whole call inlines into a 1-DOF step).
+    active_count = active(0) ? 1 : 0;
+    if (!active(0)) {
+      z.setZero();
+      return true;
+    }
+    const Eigen::Matrix<double, 1, 1> W1(W(0, 0)), b1(b(0));
+    Eigen::Matrix<double, 1, 1> z1(z(0));
+    const lcp_report rep = backend.solve(W1, b1, z1);
+    ++work.lcp_solves;
+    work.lcp_iterations += rep.iterations;
+    if (!rep.ok()) return false;
+    z(0) = z1(0);
+    return true;
+  }
   const Eigen::Index m = b.size();
   Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1, 0, MaxActive, 1> idx(m);
   Eigen::Index k = 0;

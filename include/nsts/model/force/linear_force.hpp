@@ -3,6 +3,7 @@
 /// Force policies of the linear category: `force(t, q, v) = f(t) − C v − K q` with constant
 /// `C`, `K`; `constant_force` is the special case `C = K = 0`, `f` constant.
 
+#include <type_traits>
 #include <utility>
 #include <nsts/core/errors.hpp>
 #include <nsts/core/types.hpp>
@@ -28,6 +29,8 @@ class linear_force {
   static constexpr int size = N;
   static constexpr bool is_linear = true;
   static constexpr bool has_load = true;
+  /// The load does not depend on t (steppers may then compute what it contributes once).
+  static constexpr bool load_is_constant = std::is_same_v<Load, constant_load<N>>;
   static constexpr bool has_damping = true;
   static constexpr bool has_stiffness = true;
   static constexpr bool has_jacobians = true;
@@ -81,6 +84,7 @@ class constant_force {
   static constexpr int size = N;
   static constexpr bool is_linear = true;
   static constexpr bool has_load = true;
+  static constexpr bool load_is_constant = true;
   static constexpr bool has_damping = false;
   static constexpr bool has_stiffness = false;
   static constexpr bool has_jacobians = true;
