@@ -33,3 +33,68 @@ endfunction()
 # landing.
 nsts_add_benchmark(lcp_bench SOURCES lcp_bench.cpp
                    SMOKE_FILTER "-(BM_bead_landing/100000|BM_solve.*/1000|BM_solve_sparse.*/99856)$")
+
+# Per-step cost of every stepper, the zero-overhead check against hand-written loops (their
+# header is shared with tests/perf, which checks that they compute what nsts computes), fixed
+# against dynamic sizes (docs/performance.md).
+nsts_add_benchmark(step_bench SOURCES step_bench.cpp)
+target_include_directories(step_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/perf)
+# GCC 12 at -O3 reports -Warray-bounds in rk_stages.hpp's build_jacobian for N = 1 (a 1×1
+# fixed matrix assigned to a run-time-sized block of a 6×6 bounded matrix: the vectorized path
+# it warns about is not taken for a 1×1 block at run time). A false positive; silenced for this
+# target only, so that the strict presets (-Werror) build it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(step_bench PRIVATE -Wno-array-bounds)
+endif()
+
+# Optional peer ratio against Siconos (Debian: libsiconos-kernel-dev; never required, not in
+# tools/setup). Debian 12's package ships a CMake config that cannot be loaded on its own: it
+# stops configuration with a FATAL_ERROR unless /usr/bin/siconos (package `siconos`) and the
+# control, mechanics and io libraries (other packages) are installed, and it sets
+# CMAKE_CXX_STANDARD to 11 and appends to CMAKE_MODULE_PATH. So the config is tried only when
+# everything it checks is present, in a function scope with CMAKE_CXX_STANDARD saved and
+# restored before the one target is created; otherwise the kernel and numerics libraries and
+# headers are found directly (an INTERFACE target, nsts_siconos, that only siconos_bench uses).
+function(nsts_add_siconos_bench)
+  find_package(Boost QUIET)
+  if(NOT Boost_FOUND)
+    return()
+  endif()
+  find_path(NSTS_SICONOS_KERNEL_INCLUDE SiconosKernel.hpp PATH_SUFFIXES siconos/kernel)
+  find_library(NSTS_SICONOS_KERNEL_LIBRARY siconos_kernel)
+  find_library(NSTS_SICONOS_NUMERICS_LIBRARY siconos_numerics)
+  find_library(NSTS_SICONOS_CONTROL_LIBRARY siconos_control)
+  find_program(NSTS_SICONOS_SCRIPT siconos)
+  set(siconos_target "")
+  if(NSTS_SICONOS_SCRIPT AND NSTS_SICONOS_CONTROL_LIBRARY)
+    if(DEFINED CMAKE_CXX_STANDARD)
+      set(saved_standard "${CMAKE_CXX_STANDARD}")
+    endif()
+    find_package(siconos CONFIG QUIET)
+    if(DEFINED saved_standard)
+      set(CMAKE_CXX_STANDARD "${saved_standard}")
+    else()
+      unset(CMAKE_CXX_STANDARD)
+    endif()
+    if(siconos_FOUND AND TARGET Siconos::kernel)
+      set(siconos_target Siconos::kernel Siconos::numerics)
+    endif()
+  endif()
+  if(NOT siconos_target AND NSTS_SICONOS_KERNEL_INCLUDE AND NSTS_SICONOS_KERNEL_LIBRARY
+     AND NSTS_SICONOS_NUMERICS_LIBRARY)
+    get_filename_component(siconos_include "${NSTS_SICONOS_KERNEL_INCLUDE}" DIRECTORY)
+    add_library(nsts_siconos INTERFACE)
+    target_include_directories(nsts_siconos SYSTEM INTERFACE
+                               "${siconos_include}" "${siconos_include}/kernel"
+                               "${siconos_include}/numerics")
+    target_link_libraries(nsts_siconos INTERFACE "${NSTS_SICONOS_KERNEL_LIBRARY}"
+                                                 "${NSTS_SICONOS_NUMERICS_LIBRARY}" Boost::boost)
+    set(siconos_target nsts_siconos)
+  endif()
+  if(siconos_target)
+    message(STATUS "nsts: Siconos found (${NSTS_SICONOS_KERNEL_LIBRARY}), building siconos_bench")
+    nsts_add_benchmark(siconos_bench SOURCES siconos_bench.cpp)
+    target_link_libraries(siconos_bench PRIVATE ${siconos_target})
+  endif()
+endfunction()
+nsts_add_siconos_bench()

@@ -31,6 +31,7 @@ add_subdirectory(compile_fail)
 
 add_subdirectory(suitesparse)
 add_subdirectory(adaptive)
+add_subdirectory(perf)
 add_subdirectory(sundials)
 
 # Consumer projects built against nsts (find_package and add_subdirectory); keep last.

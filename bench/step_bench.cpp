@@ -1,0 +1,349 @@
+// Per-step cost of every stepper, the zero-overhead check against hand-written loops, and what
+// run-time sizes cost (issue 6; docs/performance.md has the numbers and the machine).
+//
+// step/<method>/<scene>/<regime>: one iteration is a fixed sequence of 16 steps (h = 1 ms)
+// from a reset state (the reset, one state assignment, is inside the timing and negligible);
+// `time_per_step` (seconds, kIsRate | kInvert) is the iteration's time over its 16 steps, and
+// the work counters are per step. For adaptive_moreau a step is an accepted step (h = 1 ms
+// proposed first, h_max = 10 ms; the controller's proposals from there on).
+//   scenes: ball (f = −2, ρ = 1/2), oscillator (m = k = 1, f = 0, ρ = 1/2), loaded oscillator
+//     (f = −1: pressed on the wall);
+//   regimes: free_flight (q = 100 at rest: far from the wall, no contact), impact (q = 7.5 mm,
+//     v = −1: the sequence crosses one impact at about its middle), contact (at rest on the
+//     wall after the accumulation of impacts — the state each stepper itself reaches from the
+//     scene's initial state after 4 s (ball) or 12 s (loaded oscillator); not for the free
+//     oscillator, which never comes to rest).
+//
+// overhead/<hand|nsts>/<scene>/theta=<θ>: Moreau–Jean over a whole trajectory (2048 steps per
+// iteration: the ball over [0, 4] with h = 1/512 — bounces, accumulation at 3, rest —, the
+// oscillator over [0, 8] with h = 1/256 — three impacts), by nsts and by the hand-written loop
+// of tests/perf/perf_scenes.hpp (plain doubles, the same arithmetic; tests/perf checks that
+// both give the same trajectory to round-off). The target: nsts within 1.2× of the hand loop.
+// overhead/nsts_status_only: the same nsts loop testing only the status, not summing the
+// counters (the hand loop counts nothing).
+//
+// sizes/<scene>/<variant>: the same trajectories (and three independent balls, 3 DOF and 3
+// contacts, h = 1/512 over [0, 4]) with fixed sizes, with nsts::dynamic sizes and their default
+// backend (lemke_lcp<dynamic>), and with dynamic sizes and the fixed model's backend
+// (scalar_lcp, enumerative_lcp<3>).
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "perf_scenes.hpp"
+
+namespace {
+
+namespace sc = nsts::scenes;
+using nsts::dynamic;
+
+constexpr int sequence = 16;
+constexpr double h_step = 1e-3;
+
+void report_work(benchmark::State& st, const nsts::work_counters& w, long steps) {
+  const auto per = [steps](long n) { return static_cast<double>(n) / static_cast<double>(steps); };
+  st.counters["force_evaluations_per_step"] = per(w.force_evaluations);
+  st.counters["lcp_solves_per_step"] = per(w.lcp_solves);
+  st.counters["lcp_iterations_per_step"] = per(w.lcp_iterations);
+  st.counters["newton_iterations_per_step"] = per(w.newton_iterations);
+  st.counters["rk_steps_per_step"] = per(w.rk_steps);
+  st.counters["rejected_per_step"] = per(w.rejected_steps);
+  st.counters["time_per_step"] = benchmark::Counter(
+      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+enum class regime { free_flight, impact, contact };
+
+template <int N>
+nsts::state<N> one_dof_state(double q, double v) {
+  nsts::state<N> x;
+  x.q.setConstant(1, q);
+  x.v.setConstant(1, v);
+  return x;
+}
+
+/// Runs `s` from `x` until t ≥ T (the accumulation of impacts and the rest after it).
+template <class Stepper>
+bool settle(Stepper& s, typename Stepper::state_type& x, double T) {
+  double h = h_step;
+  while (x.t < T) {
+    if (!nsts_perf::take_step(s, x, h).ok()) return false;
+  }
+  return true;
+}
+
+/// step/<method>/<scene>/<regime>.
+template <class Make>
+void register_step(const std::string& method, const std::string& scene, regime rg, Make make,
+                   const nsts::state<1>& start, double settle_time) {
+  static const char* const regime_names[] = {"free_flight", "impact", "contact"};
+  const std::string name =
+      "step/" + method + "/" + scene + "/" + regime_names[static_cast<int>(rg)];
+  benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& st) {
+    auto s = make();
+    nsts::state<1> x0 = start;
+    if (rg == regime::contact) {
+      if (!settle(s, x0, settle_time)) {
+        st.SkipWithError("the run to rest failed");
+        return;
+      }
+      x0.t = 0.0;
+    }
+    // One untimed pass: the sequence must succeed (and cross an impact in the impact regime).
+    {
+      nsts::state<1> x = x0;
+      double h = h_step;
+      bool bounced = false;
+      for (int k = 0; k < sequence; ++k) {
+        const double v_before = x.v(0);
+        if (!nsts_perf::take_step(s, x, h).ok()) {
+          st.SkipWithError("a step failed");
+          return;
+        }
+        bounced = bounced || (v_before < 0.0 && x.v(0) > 0.0);
+      }
+      if (rg == regime::impact && !bounced) {
+        st.SkipWithError("no impact in the impact sequence");
+        return;
+      }
+      st.counters["end_speed"] = std::abs(x.v(0));
+    }
+    nsts::work_counters work;
+    long steps = 0;
+    for (auto _ : st) {
+      nsts::state<1> x = x0;
+      double h = h_step;
+      for (int k = 0; k < sequence; ++k) {
+        const nsts::step_result r = nsts_perf::take_step(s, x, h);
+        if (!r.ok()) {
+          st.SkipWithError(nsts::to_string(r.status));
+          return;
+        }
+        work += r.work;
+      }
+      steps += sequence;
+      benchmark::DoNotOptimize(x.q.data());
+      benchmark::ClobberMemory();
+    }
+    report_work(st, work, steps);
+  });
+}
+
+/// Every stepper on one scene, in the given regimes.
+template <class Model>
+void register_scene(const std::string& scene, const Model& model, const nsts::state<1>& initial,
+                    double settle_time, bool with_contact) {
+  const nsts::state<1> far = one_dof_state<1>(100.0, 0.0);
+  const nsts::state<1> near = one_dof_state<1>(0.0075, -1.0);
+  const auto each_regime = [&](const std::string& method, auto make) {
+    register_step(method, scene, regime::free_flight, make, far, 0.0);
+    register_step(method, scene, regime::impact, make, near, 0.0);
+    if (with_contact) register_step(method, scene, regime::contact, make, initial, settle_time);
+  };
+  each_regime("moreau_jean_theta=0.5", [model] { return nsts::moreau_jean<Model>(model); });
+  each_regime("moreau_jean_theta=1", [model] {
+    return nsts::moreau_jean<Model>(model, {1.0, 0.5});
+  });
+  each_regime("moreau_jean_projected",
+              [model] { return nsts::moreau_jean_projected<Model>(model); });
+  each_regime("rk_moreau_radau3",
+              [model] { return nsts::rk_moreau<Model, nsts::radau_iia_3>(model); });
+  each_regime("rk_moreau_radau5",
+              [model] { return nsts::rk_moreau<Model, nsts::radau_iia_5>(model); });
+  each_regime("rk_moreau_lobatto4",
+              [model] { return nsts::rk_moreau<Model, nsts::lobatto_iiia_4>(model); });
+  each_regime("half_explicit_heun",
+              [model] { return nsts::half_explicit_rk_moreau<Model, nsts::heun>(model); });
+  each_regime("half_explicit_rk4",
+              [model] { return nsts::half_explicit_rk_moreau<Model, nsts::classical_rk4>(model); });
+  each_regime("adaptive_moreau", [model] {
+    nsts::adaptive_moreau_parameters p;
+    p.h_max = 1e-2;
+    return nsts::adaptive_moreau<Model>(model, p);
+  });
+}
+
+// ---- zero overhead: nsts against the hand-written loop --------------------------------------
+
+constexpr int trajectory_steps = 2048;
+
+// `sum_work`: add every step's counters up, as integrate_const does (overhead/nsts), or only
+// test the status (overhead/nsts_status_only: the counters the loop never reads are not
+// computed — what the abstraction costs when they are not wanted).
+template <class Model>
+void register_overhead(const std::string& scene, const Model& model, const nsts::state<1>& x0,
+                       double h, double theta, bool sum_work) {
+  const std::string suffix = "/" + scene + "/theta=" + (theta == 0.5 ? "0.5" : "1");
+  const std::string name = sum_work ? "overhead/nsts" : "overhead/nsts_status_only";
+  benchmark::RegisterBenchmark((name + suffix).c_str(), [=](benchmark::State& st) {
+    nsts::moreau_jean<Model> mj(model, {theta, 0.5});
+    nsts::work_counters work;
+    long steps = 0;
+    // (the choice made at compile time, outside the timed loop)
+    const auto run = [&](auto sum) {
+      for (auto _ : st) {
+        nsts::state<1> x = x0;
+        benchmark::DoNotOptimize(x.q.data());
+        benchmark::DoNotOptimize(x.v.data());
+        for (int k = 0; k < trajectory_steps; ++k) {
+          const nsts::step_result r = mj.step(x, h);
+          if (!r.ok()) {
+            st.SkipWithError(nsts::to_string(r.status));
+            return;
+          }
+          if constexpr (decltype(sum)::value) work += r.work;
+        }
+        steps += trajectory_steps;
+        benchmark::DoNotOptimize(x.q.data());
+        benchmark::DoNotOptimize(x.v.data());
+        benchmark::ClobberMemory();
+      }
+    };
+    if (sum_work) {
+      run(std::true_type{});
+    } else {
+      run(std::false_type{});
+    }
+    report_work(st, work, steps);
+  });
+}
+
+template <class Hand>
+void register_hand(const std::string& scene, Hand hand, const nsts::state<1>& x0, double h,
+                   double theta) {
+  const std::string suffix = "/" + scene + "/theta=" + (theta == 0.5 ? "0.5" : "1");
+  benchmark::RegisterBenchmark(
+      ("overhead/hand" + suffix).c_str(), [=](benchmark::State& st) mutable {
+        long steps = 0;
+        for (auto _ : st) {
+          nsts_perf::hand_state y{x0.t, x0.q(0), x0.v(0)};
+          benchmark::DoNotOptimize(y);
+          for (int k = 0; k < trajectory_steps; ++k) hand.step(y, h);
+          steps += trajectory_steps;
+          benchmark::DoNotOptimize(y);
+          benchmark::ClobberMemory();
+        }
+        st.counters["time_per_step"] = benchmark::Counter(
+            static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+      });
+}
+
+// ---- fixed against dynamic sizes ------------------------------------------------------------
+
+// `make()` builds the stepper inside the benchmark (a stepper is not copied before its first
+// step: its LTI cache is not initialized until then).
+template <class Make, int N>
+void register_sizes(const std::string& name, Make make, const nsts::state<N>& x0, double h) {
+  benchmark::RegisterBenchmark(("sizes/" + name).c_str(), [=](benchmark::State& st) {
+    auto stepper = make();
+    nsts::work_counters work;
+    long steps = 0;
+    nsts::state<N> x = x0;
+    for (auto _ : st) {
+      x = x0;  // same size: an assignment, no allocation
+      for (int k = 0; k < trajectory_steps; ++k) {
+        const nsts::step_result r = stepper.step(x, h);
+        if (!r.ok()) {
+          st.SkipWithError(nsts::to_string(r.status));
+          return;
+        }
+        work += r.work;
+      }
+      steps += trajectory_steps;
+      benchmark::DoNotOptimize(x.q.data());
+      benchmark::ClobberMemory();
+    }
+    report_work(st, work, steps);
+  });
+}
+
+void register_all() {
+  const sc::bouncing_ball_parameters bp;
+  const sc::linear_oscillator_parameters op;
+  const auto lp = nsts_perf::loaded_oscillator_parameters();
+
+  register_scene("ball", sc::make_bouncing_ball(bp), sc::bouncing_ball_initial_state(bp), 4.0,
+                 true);
+  register_scene("oscillator", sc::make_linear_oscillator(op),
+                 sc::linear_oscillator_initial_state(op), 0.0, false);
+  register_scene("loaded_oscillator", sc::make_linear_oscillator(lp),
+                 sc::linear_oscillator_initial_state(lp), 12.0, true);
+
+  const double h_ball = 1.0 / 512, h_osc = 1.0 / 256;
+  for (double theta : {0.5, 1.0}) {
+    for (bool sum_work : {true, false}) {
+      register_overhead("ball", sc::make_bouncing_ball(bp), sc::bouncing_ball_initial_state(bp),
+                        h_ball, theta, sum_work);
+      register_overhead("oscillator", sc::make_linear_oscillator(op),
+                        sc::linear_oscillator_initial_state(op), h_osc, theta, sum_work);
+    }
+    register_hand("ball", nsts_perf::make_hand_ball(bp, theta, 0.5),
+                  sc::bouncing_ball_initial_state(bp), h_ball, theta);
+    register_hand("oscillator", nsts_perf::make_hand_oscillator(op, theta, 0.5),
+                  sc::linear_oscillator_initial_state(op), h_osc, theta);
+  }
+
+  using ball_d = nsts_perf::dynamic_ball_model;
+  using osc_d = nsts_perf::dynamic_oscillator_model;
+  using balls_f = nsts_perf::three_balls_model<3>;
+  using balls_d = nsts_perf::three_balls_model<dynamic>;
+  const nsts::state<dynamic> ball0 = one_dof_state<dynamic>(bp.q0, bp.v0);
+  const nsts::state<dynamic> osc0 = one_dof_state<dynamic>(op.q0, op.v0);
+  register_sizes(
+      "ball/fixed",
+      [=] { return nsts::moreau_jean<sc::bouncing_ball_model>(sc::make_bouncing_ball(bp)); },
+      sc::bouncing_ball_initial_state(bp), h_ball);
+  register_sizes(
+      "ball/dynamic", [=] { return nsts::moreau_jean<ball_d>(nsts_perf::make_dynamic_ball(bp)); },
+      ball0, h_ball);
+  register_sizes(
+      "ball/dynamic_scalar_lcp",
+      [=] { return nsts::moreau_jean<ball_d, nsts::scalar_lcp>(nsts_perf::make_dynamic_ball(bp)); },
+      ball0, h_ball);
+  register_sizes(
+      "oscillator/fixed",
+      [=] {
+        return nsts::moreau_jean<sc::linear_oscillator_model>(sc::make_linear_oscillator(op));
+      },
+      sc::linear_oscillator_initial_state(op), h_osc);
+  register_sizes(
+      "oscillator/dynamic",
+      [=] { return nsts::moreau_jean<osc_d>(nsts_perf::make_dynamic_oscillator(op)); }, osc0,
+      h_osc);
+  register_sizes(
+      "oscillator/dynamic_scalar_lcp",
+      [=] {
+        return nsts::moreau_jean<osc_d, nsts::scalar_lcp>(nsts_perf::make_dynamic_oscillator(op));
+      },
+      osc0, h_osc);
+  register_sizes(
+      "three_balls/fixed",
+      [=] { return nsts::moreau_jean<balls_f>(nsts_perf::make_three_balls<3>()); },
+      nsts_perf::three_balls_initial_state<3>(), h_ball);
+  register_sizes(
+      "three_balls/dynamic",
+      [=] { return nsts::moreau_jean<balls_d>(nsts_perf::make_three_balls<dynamic>()); },
+      nsts_perf::three_balls_initial_state<dynamic>(), h_ball);
+  register_sizes(
+      "three_balls/dynamic_enumerative_lcp",
+      [=] {
+        return nsts::moreau_jean<balls_d, nsts::enumerative_lcp<3>>(
+            nsts_perf::make_three_balls<dynamic>());
+      },
+      nsts_perf::three_balls_initial_state<dynamic>(), h_ball);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
