@@ -97,4 +97,8 @@ function(nsts_add_siconos_bench)
     target_link_libraries(siconos_bench PRIVATE ${siconos_target})
   endif()
 endfunction()
-nsts_add_siconos_bench()
+# Not with the sanitizers: Siconos is not instrumented, and LeakSanitizer reports its own
+# allocations at exit (the smoke run then aborts).
+if(NOT NSTS_SANITIZE)
+  nsts_add_siconos_bench()
+endif()
