@@ -8,14 +8,12 @@
 //   own guard: EIGEN_RUNTIME_NO_MALLOC with set_is_malloc_allowed(false) around the steps, its
 //   eigen_assert made live and throwing (as tests/lcp/lcp_contract.hpp does).
 //
-// Fixed sizes: zero allocations on every step, the first included. Dynamic sizes: the counts
-// per step are measured and pinned (see docs/performance.md: the steppers build their
-// temporaries — the trial state, v_free, Uk, ḡ, b, the active-set LCP — as fresh Eigen
-// objects, so a dynamic model allocates on every step, not only on the first).
+// Fixed sizes: zero allocations on every step, the first included. Dynamic sizes: Moreau–Jean's
+// LTI step with a non-allocating backend allocates on its first step only (its workspace); the
+// other steppers and the dynamic backends build their temporaries as fresh Eigen objects on
+// every step, measured and pinned (docs/performance.md).
 //
-// Under AddressSanitizer the sanitizer's allocator serves malloc and operator new; the
-// replacement and the wrap still see every call (they forward to it), so the counts hold there
-// too.
+// Not built with the sanitizers (tests/perf/CMakeLists.txt).
 
 #include <cstddef>
 #include <cstdio>
@@ -287,7 +285,7 @@ void report(const allocation_count& c, const std::string& what) {
       c.contact_steps, c.steps);
 }
 
-TEST(Allocation, DynamicSizesAllocateEveryStep) {
+TEST(Allocation, DynamicSizes) {
   const nsts::scenes::bouncing_ball_parameters bp;
   const auto ball = nsts_perf::make_dynamic_ball(bp);
   const nsts::state<dynamic> ball0{0.0, Eigen::VectorXd::Constant(1, bp.q0),
@@ -320,7 +318,15 @@ TEST(Allocation, DynamicSizesAllocateEveryStep) {
   const auto g = dynamic_run(
       [&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::heun>(ball); }, ball0, 1e-3, 4000);
   report(g, "half_explicit heun, ball");
-  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g}) {
+  // Moreau–Jean's LTI step keeps its work vectors in a workspace sized on the first step: with a
+  // backend that does not allocate (scalar_lcp, whose problem is 1×1), nothing after it.
+  EXPECT_GT(b.first_step_malloc, 0);
+  EXPECT_EQ(b.later_malloc, 0);
+  EXPECT_EQ(b.later_new, 0);
+  // The others still allocate on every step (Lemke's tableau and the active-set extraction with
+  // run-time bounds; the projection's and the RK hybrids' temporaries): pinned, so that a fix
+  // fails here and docs/performance.md is updated with it.
+  for (const auto* r : {&a, &c, &d, &e, &f, &g}) {
     EXPECT_GT(r->later_malloc, r->steps - 1) << "fewer than one allocation per step: update "
                                                 "docs/performance.md";
   }

@@ -95,9 +95,15 @@ class moreau_jean {
   step_result step(state_type& x, double h) {
     check_step_input(x, h);
     step_result r;
-    state_type next = x;  // fully initialized: failure paths never read a stale coefficient
+    // The trial state and impulses live in the workspace (sized on the first step: run-time
+    // sizes allocate then, not on every step); fully initialized, so failure paths never read
+    // a stale coefficient.
+    state_type& next = next_;
     next.t = x.t + h;
-    contact_vector P = P_;
+    next.q = x.q;
+    next.v = x.v;
+    contact_vector& P = P_trial_;
+    P = P_;
     if constexpr (Model::is_lti) {
       step_lti(x, h, next, P, r);
     } else {
@@ -107,7 +113,9 @@ class moreau_jean {
       r.status = step_status::non_finite;
     }
     if (r.ok()) {
-      x = std::move(next);
+      x.t = next.t;
+      x.q = next.q;
+      x.v = next.v;
       P_ = P;
     }
     return r;
@@ -204,26 +212,46 @@ class moreau_jean {
     const auto& H = model_.constraints().jacobian();
     const auto& rho = model_.impact_law().restitution();
     const double th = p_.theta;
-    vector_type v_free = x.v;  // = B v + D q + a (prepare_free_map)
-    if constexpr (lti_has_C || lti_has_K) v_free = B_ * x.v;
-    if constexpr (lti_has_K) v_free += D_ * x.q;
+    // Products into the workspace (noalias: no temporaries).
+    vector_type& v_free = v_free_;  // = B v + D q + a (prepare_free_map)
+    if constexpr (lti_has_C || lti_has_K) {
+      v_free.noalias() = B_ * x.v;
+    } else {
+      v_free = x.v;
+    }
+    if constexpr (lti_has_K) v_free.noalias() += D_ * x.q;
     if constexpr (lti_constant_load) {
       v_free += a_;
     } else if constexpr (force_type::has_load) {
       v_free += mhat_solve(vector_type(h * model_.force().load(x.t + th * h)), x.q);
     }
     r.work.force_evaluations = 1;
-    const contact_vector Uk = H.transpose() * x.v;
-    const contact_vector gbar = model_.constraints().gap(x.q) + (h * p_.gamma) * Uk;
-    const contact_vector b = H.transpose() * v_free + rho.cwiseProduct(Uk);
+    contact_vector& Uk = Uk_;
+    contact_vector& gbar = gbar_;
+    contact_vector& b = b_;
+    Uk.noalias() = H.transpose() * x.v;
+    if constexpr (has_offset<typename Model::constraints_type>::value) {
+      gbar.noalias() = H.transpose() * x.q;  // g(q) = Hᵀq + w, without a returned vector
+      gbar += model_.constraints().offset() + (h * p_.gamma) * Uk;
+    } else {
+      gbar = model_.constraints().gap(x.q) + (h * p_.gamma) * Uk;
+    }
+    b.noalias() = H.transpose() * v_free;
+    b += rho.cwiseProduct(Uk);
     if (!solve_lcp(W_, b, (gbar.array() <= 0.0), P, r)) {
       r.status = step_status::lcp_failed;
       return;
     }
     next.v = v_free;
-    if (r.active_contacts > 0) next.v += MinvH_ * P;
+    if (r.active_contacts > 0) next.v.noalias() += MinvH_ * P;
     next.q = x.q + h * ((1.0 - th) * x.v + th * next.v);
   }
+
+  template <class C, class = void>
+  struct has_offset : std::false_type {};
+  template <class C>
+  struct has_offset<C, std::void_t<decltype(std::declval<const C&>().offset())>>
+      : std::true_type {};
 
   // The step's LCP on the active contacts: extracted dense sub-problem, or in place on the
   // sparse W with the backend's solve_active (no extraction, O(nnz) per sweep).
@@ -311,6 +339,10 @@ class moreau_jean {
   std::conditional_t<lti_mhat_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu_{};
   minvh_type MinvH_;
   delassus_type W_;
+  // Per-step work vectors (see step()).
+  state_type next_;
+  contact_vector P_trial_, Uk_, gbar_, b_;
+  vector_type v_free_;
   // The free-velocity map of prepare_free_map (empty placeholders when unused).
   std::conditional_t<lti_has_C || lti_has_K, matrix_nn, char> B_{};
   std::conditional_t<lti_has_K, matrix_nn, char> D_{};
