@@ -43,6 +43,77 @@ sparse bead_delassus(Eigen::Index n) {
   return W;
 }
 
+// A symmetric positive definite band matrix of half-bandwidth `bw` (strictly diagonally
+// dominant, entries of both signs).
+sparse spd_band(Eigen::Index n, Eigen::Index bw, cat::rng& r) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j <= std::min(n - 1, i + bw); ++j)
+      A(i, j) = A(j, i) = r.uniform(-1.0, 1.0);
+  for (Eigen::Index i = 0; i < n; ++i) A(i, i) = A.row(i).cwiseAbs().sum() + 0.5;
+  return A.sparseView();
+}
+
+// The band LDLᵀ (half-bandwidth ≤ banded_natural_order) and the general factorization (wider)
+// against a dense solve: with q = −W z* for z* > 0 the solution is z* (every index free), and
+// on a subset A of active indices it is the dense solve of the extracted problem.
+TEST(BlockPivoting, BandAndGeneralSparsePathsMatchADenseSolve) {
+  cat::rng r(2024);
+  const nsts::block_pivoting_lcp bpp;
+  const Eigen::Index limit = nsts::block_pivoting_lcp::banded_natural_order;
+  for (const Eigen::Index bw : {Eigen::Index{1}, Eigen::Index{2}, limit, limit + 1}) {
+    SCOPED_TRACE(bw);
+    const Eigen::Index n = 60;
+    const sparse W = spd_band(n, bw, r);
+    const Eigen::MatrixXd Wd = W;
+    const Eigen::VectorXd zstar = r.vector(n, 0.5, 2.0);
+    const Eigen::VectorXd q = -(Wd * zstar);
+    Eigen::VectorXd z;
+    const auto rep = bpp.solve(W, q, z);
+    ASSERT_TRUE(rep.ok()) << nsts::to_string(rep.status);
+    EXPECT_LE((z - zstar).cwiseAbs().maxCoeff(), 1e-12 * zstar.cwiseAbs().maxCoeff());
+    // Every other index active: the extracted W_AA is still banded (or not) the same way.
+    Eigen::Array<bool, Eigen::Dynamic, 1> active(n);
+    for (Eigen::Index i = 0; i < n; ++i) active(i) = i % 2 == 0;
+    Eigen::VectorXd za;
+    ASSERT_TRUE(bpp.solve_active(W, q, active, za).ok());
+    const Eigen::Index k = active.count();
+    Eigen::MatrixXd Wk(k, k);
+    Eigen::VectorXd qk(k);
+    for (Eigen::Index a = 0; a < k; ++a) {
+      qk(a) = q(2 * a);
+      for (Eigen::Index b = 0; b < k; ++b) Wk(a, b) = Wd(2 * a, 2 * b);
+    }
+    Eigen::VectorXd zk;
+    ASSERT_TRUE(nsts::block_pivoting_lcp{}.solve(Wk, qk, zk).ok());
+    for (Eigen::Index a = 0; a < k; ++a)
+      EXPECT_NEAR(za(2 * a), zk(a), 1e-12 * (1.0 + std::abs(zk(a))));
+  }
+}
+
+// The sparse solve keeps a workspace from call to call: one backend object solving a sequence
+// of problems of different sizes, masks and patterns answers each exactly as a fresh object.
+TEST(BlockPivoting, WorkspaceReuseAcrossSizesAndMasksChangesNothing) {
+  cat::rng r(99);
+  const nsts::block_pivoting_lcp reused;
+  for (int trial = 0; trial < 12; ++trial) {
+    SCOPED_TRACE(trial);
+    const Eigen::Index n = trial % 3 == 0 ? 30 : (trial % 3 == 1 ? 7 : 18);
+    const sparse W = trial % 2 == 0 ? bead_delassus(n) : spd_band(n, trial % 4 + 1, r);
+    const Eigen::VectorXd q = r.vector(n, -1.0, 1.0);
+    Eigen::Array<bool, Eigen::Dynamic, 1> active(n);
+    for (Eigen::Index i = 0; i < n; ++i) active(i) = r.uniform(0.0, 1.0) < 0.7;
+    Eigen::VectorXd z1, z2;
+    const auto a = reused.solve_active(W, q, active, z1);
+    const auto b = nsts::block_pivoting_lcp{}.solve_active(W, q, active, z2);
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.residual, b.residual);
+    ASSERT_EQ(z1.size(), z2.size());
+    EXPECT_EQ((z1 - z2).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
 TEST(BlockPivoting, MatchesEnumerationOnRandomPMatrices) {
   const nsts::block_pivoting_lcp bpp;
   const nsts::enumerative_lcp<> reference;
@@ -99,14 +170,17 @@ TEST(BlockPivoting, SolveActiveIsTheExtractedSubproblem) {
   const Eigen::VectorXd q = r.vector(n, -1.0, 1.0);
   Eigen::Array<bool, Eigen::Dynamic, 1> active(n);
   for (Eigen::Index i = 0; i < n; ++i) active(i) = (i % 3) != 1;
-  const auto idx = nsts::detail::indices_where(active, n);
-  const Eigen::Index k = idx.size();
+  std::vector<Eigen::Index> idx;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (active(i)) idx.push_back(i);
+  const auto k = static_cast<Eigen::Index>(idx.size());
   Eigen::MatrixXd Wk(k, k);
   Eigen::VectorXd qk(k);
   const Eigen::MatrixXd Wd = W;
   for (Eigen::Index a = 0; a < k; ++a) {
-    qk(a) = q(idx(a));
-    for (Eigen::Index b = 0; b < k; ++b) Wk(a, b) = Wd(idx(a), idx(b));
+    qk(a) = q(idx[static_cast<std::size_t>(a)]);
+    for (Eigen::Index b = 0; b < k; ++b)
+      Wk(a, b) = Wd(idx[static_cast<std::size_t>(a)], idx[static_cast<std::size_t>(b)]);
   }
   const nsts::block_pivoting_lcp bpp;
   Eigen::VectorXd z = Eigen::VectorXd::Constant(n, 5.0), zk;  // garbage off A is ignored
@@ -120,7 +194,8 @@ TEST(BlockPivoting, SolveActiveIsTheExtractedSubproblem) {
       EXPECT_EQ(z(i), 0.0) << i;
     }
   }
-  for (Eigen::Index a = 0; a < k; ++a) EXPECT_NEAR(z(idx(a)), zk(a), 1e-12);
+  for (Eigen::Index a = 0; a < k; ++a)
+    EXPECT_NEAR(z(idx[static_cast<std::size_t>(a)]), zk(a), 1e-12);
   EXPECT_NEAR(ra.residual, rk.residual, 1e-12);
   // A mask of the wrong size.
   Eigen::VectorXd z2;

@@ -8,10 +8,10 @@
 //   own guard: EIGEN_RUNTIME_NO_MALLOC with set_is_malloc_allowed(false) around the steps, its
 //   eigen_assert made live and throwing (as tests/lcp/lcp_contract.hpp does).
 //
-// Fixed sizes: zero allocations on every step, the first included. Dynamic sizes: Moreau–Jean's
-// LTI step with a non-allocating backend allocates on its first step only (its workspace); the
-// other steppers and the dynamic backends build their temporaries as fresh Eigen objects on
-// every step, measured and pinned (docs/performance.md).
+// Fixed sizes: zero allocations on every step, the first included. Dynamic sizes: the steppers'
+// and the dynamic backends' workspaces are sized on the first step and grow only when an
+// active-set size occurs for the first time; a second run over the same trajectory allocates
+// nothing (docs/performance.md).
 //
 // Not built with the sanitizers (tests/perf/CMakeLists.txt).
 
@@ -92,9 +92,6 @@ struct allocation_count {
   long contact_steps = 0;          // steps with an active (or closed) contact or a bounce
   bool eigen_guard_fired = false;  // Eigen's no-malloc assertion threw
   std::string failure;             // a step that did not succeed
-  double per_later_step_malloc() const {
-    return steps > 1 ? static_cast<double>(later_malloc) / static_cast<double>(steps - 1) : 0.0;
-  }
 };
 
 /// Runs `steps` steps of `s` from `x0` (step size h; the adaptive stepper's first proposal),
@@ -159,14 +156,11 @@ void expect_heap_free(Make make, const typename std::invoke_result_t<Make>::stat
 }
 
 // The scenes: the ball and the loaded oscillator (bounces, accumulation, rest on the wall), the
-// free oscillator (bounces) and, for the Moreau–Jean steppers, the rod (two coupled contacts)
-// and three balls (three contacts; both with enumerative LCPs). The RK–Moreau hybrids run the
-// 1-DOF scenes only: rk_moreau<radau_iia_3> on the rod and on the three balls did not finish
-// its 3000–4000 steps in a minute (inside the closing rule's projection; a finding of
-// docs/performance.md, not investigated here).
+// free oscillator (bounces), the rod (two coupled contacts) and three balls (three contacts;
+// both with enumerative LCPs).
 struct scene_runs {
   template <class Body>
-  static void each(Body&& body, bool multi_contact = true) {
+  static void each(Body&& body) {
     namespace sc = nsts::scenes;
     const auto loaded = nsts_perf::loaded_oscillator_parameters();
     body(sc::make_bouncing_ball(), sc::bouncing_ball_initial_state(), 1e-3, 4000L, "ball");
@@ -174,13 +168,11 @@ struct scene_runs {
          "oscillator");
     body(sc::make_linear_oscillator(loaded), sc::linear_oscillator_initial_state(loaded), 1.0 / 256,
          4096L, "loaded oscillator");
-    if (multi_contact) {
-      body(nsts_test::make_rod(nsts::vector<2>(-2.0, 0.3), nsts::vector<2>(0.5, 0.5)),
-           nsts::state<2>{0.0, nsts::vector<2>(0.5, 0.1), nsts::vector<2>::Zero()}, 1e-3, 3000L,
-           "rod");
-      body(nsts_perf::make_three_balls<3>(), nsts_perf::three_balls_initial_state<3>(), 1e-3, 4000L,
-           "three balls");
-    }
+    body(nsts_test::make_rod(nsts::vector<2>(-2.0, 0.3), nsts::vector<2>(0.5, 0.5)),
+         nsts::state<2>{0.0, nsts::vector<2>(0.5, 0.1), nsts::vector<2>::Zero()}, 1e-3, 3000L,
+         "rod");
+    body(nsts_perf::make_three_balls<3>(), nsts_perf::three_balls_initial_state<3>(), 1e-3, 4000L,
+         "three balls");
   }
 };
 
@@ -235,54 +227,70 @@ TEST(NoAllocation, AdaptiveMoreauFixedSizes) {
 }
 
 TEST(NoAllocation, RkMoreauFixedSizes) {
-  scene_runs::each(
-      [](const auto& model, const auto& x0, double h, long steps, const char* name) {
-        using model_t = std::decay_t<decltype(model)>;
-        expect_heap_free([&] { return nsts::rk_moreau<model_t, nsts::radau_iia_3>(model); }, x0, h,
-                         steps, 3, std::string(name) + ", radau3");
-        expect_heap_free([&] { return nsts::rk_moreau<model_t, nsts::radau_iia_5>(model); }, x0, h,
-                         steps, 3, std::string(name) + ", radau5");
-        expect_heap_free([&] { return nsts::rk_moreau<model_t, nsts::lobatto_iiia_4>(model); }, x0,
-                         h, steps, 3, std::string(name) + ", lobatto4");
-      },
-      false);
+  scene_runs::each([](const auto& model, const auto& x0, double h, long steps, const char* name) {
+    using model_t = std::decay_t<decltype(model)>;
+    expect_heap_free([&] { return nsts::rk_moreau<model_t, nsts::radau_iia_3>(model); }, x0, h,
+                     steps, 3, std::string(name) + ", radau3");
+    expect_heap_free([&] { return nsts::rk_moreau<model_t, nsts::radau_iia_5>(model); }, x0, h,
+                     steps, 3, std::string(name) + ", radau5");
+    expect_heap_free([&] { return nsts::rk_moreau<model_t, nsts::lobatto_iiia_4>(model); }, x0, h,
+                     steps, 3, std::string(name) + ", lobatto4");
+  });
 }
 
 TEST(NoAllocation, HalfExplicitRkMoreauFixedSizes) {
-  scene_runs::each(
-      [](const auto& model, const auto& x0, double h, long steps, const char* name) {
-        using model_t = std::decay_t<decltype(model)>;
-        expect_heap_free([&] { return nsts::half_explicit_rk_moreau<model_t, nsts::heun>(model); },
-                         x0, h, steps, 3, std::string(name) + ", heun");
-        expect_heap_free(
-            [&] { return nsts::half_explicit_rk_moreau<model_t, nsts::classical_rk4>(model); }, x0,
-            h, steps, 3, std::string(name) + ", rk4");
-      },
-      false);
+  scene_runs::each([](const auto& model, const auto& x0, double h, long steps, const char* name) {
+    using model_t = std::decay_t<decltype(model)>;
+    expect_heap_free([&] { return nsts::half_explicit_rk_moreau<model_t, nsts::heun>(model); }, x0,
+                     h, steps, 3, std::string(name) + ", heun");
+    expect_heap_free(
+        [&] { return nsts::half_explicit_rk_moreau<model_t, nsts::classical_rk4>(model); }, x0, h,
+        steps, 3, std::string(name) + ", rk4");
+  });
 }
 
-// Dynamic sizes: measured, not heap-free. The numbers pinned here are the ones reported in
-// docs/performance.md; a change in either direction should update both.
+// Dynamic sizes: the workspaces are sized on the first step and grow the first time a new
+// active-set size occurs (the extraction's z of that size, Lemke's capacity); after that,
+// nothing. Each case runs a trajectory, then the same trajectory again with the same stepper:
+// the second run meets no new size and must not allocate at all (every step, the first one
+// included, also under Eigen's guard). The first run's later allocations (one workspace per
+// LCP, its z per active-set size, Lemke's capacity growing to the largest one) are reported.
+// `reuses = false` for steppers without workspaces yet (the RK hybrids): counted, not asserted.
+struct dynamic_counts {
+  allocation_count first, again;
+};
+
 template <class Make>
-allocation_count dynamic_run(Make make, const typename std::invoke_result_t<Make>::state_type& x0,
-                             double h, long steps) {
+dynamic_counts dynamic_run(Make make, const typename std::invoke_result_t<Make>::state_type& x0,
+                           double h, long steps, bool reuses = true) {
+  dynamic_counts d;
   auto s = make();
-  auto copy = make();
-  const allocation_count c = count_allocations(s, x0, h, steps, false);
-  EXPECT_EQ(c.failure, "");
-  EXPECT_EQ(c.steps, steps);
-  const allocation_count g = count_allocations(copy, x0, h, steps, true);
-  EXPECT_TRUE(g.eigen_guard_fired) << "a dynamic model stepped without Eigen heap";
-  EXPECT_EQ(g.steps, 0) << "the guard fires on the first step";
-  return c;
+  d.first = count_allocations(s, x0, h, steps, false);
+  EXPECT_EQ(d.first.failure, "");
+  EXPECT_EQ(d.first.steps, steps);
+  d.again = count_allocations(s, x0, h, steps, false);
+  EXPECT_EQ(d.again.failure, "");
+  EXPECT_EQ(d.again.steps, steps);
+  const allocation_count guarded = count_allocations(s, x0, h, steps, true);
+  if (reuses) {
+    EXPECT_FALSE(guarded.eigen_guard_fired)
+        << "Eigen's no-malloc guard fired on the third run, step " << guarded.steps;
+  }
+  auto fresh = make();
+  const allocation_count g = count_allocations(fresh, x0, h, steps, true);
+  EXPECT_TRUE(g.eigen_guard_fired) << "a fresh dynamic stepper stepped without Eigen heap";
+  EXPECT_EQ(g.steps, 0) << "the guard fires on the first step (the workspace is sized there)";
+  return d;
 }
 
-void report(const allocation_count& c, const std::string& what) {
+void report(const dynamic_counts& d, const std::string& what) {
+  const allocation_count& c = d.first;
   std::printf(
-      "[ alloc    ] %-34s first step: %ld new, %ld malloc; later: %.2f malloc/step "
-      "(%ld new in total), %ld of %ld steps in contact\n",
-      what.c_str(), c.first_step_new, c.first_step_malloc, c.per_later_step_malloc(), c.later_new,
-      c.contact_steps, c.steps);
+      "[ alloc    ] %-34s first step: %ld new, %ld malloc; later steps: %ld malloc, %ld new in "
+      "all (%ld of %ld steps in contact); the same run again: %ld malloc, %ld new\n",
+      what.c_str(), c.first_step_new, c.first_step_malloc, c.later_malloc, c.later_new,
+      c.contact_steps, c.steps, d.again.first_step_malloc + d.again.later_malloc,
+      d.again.first_step_new + d.again.later_new);
 }
 
 TEST(Allocation, DynamicSizes) {
@@ -313,22 +321,116 @@ TEST(Allocation, DynamicSizes) {
       dynamic_run([&] { return nsts::moreau_jean_projected<ball_t>(ball); }, ball0, 1e-3, 4000);
   report(e, "moreau_jean_projected, ball");
   const auto f = dynamic_run([&] { return nsts::rk_moreau<ball_t, nsts::radau_iia_5>(ball); },
-                             ball0, 1e-3, 4000);
+                             ball0, 1e-3, 4000, false);
   report(f, "rk_moreau radau5, ball");
-  const auto g = dynamic_run(
-      [&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::heun>(ball); }, ball0, 1e-3, 4000);
+  const auto g =
+      dynamic_run([&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::heun>(ball); }, ball0,
+                  1e-3, 4000, false);
   report(g, "half_explicit heun, ball");
-  // Moreau–Jean's LTI step keeps its work vectors in a workspace sized on the first step: with a
-  // backend that does not allocate (scalar_lcp, whose problem is 1×1), nothing after it.
-  EXPECT_GT(b.first_step_malloc, 0);
-  EXPECT_EQ(b.later_malloc, 0);
-  EXPECT_EQ(b.later_new, 0);
-  // The others still allocate on every step (Lemke's tableau and the active-set extraction with
-  // run-time bounds; the projection's and the RK hybrids' temporaries): pinned, so that a fix
-  // fails here and docs/performance.md is updated with it.
-  for (const auto* r : {&a, &c, &d, &e, &f, &g}) {
-    EXPECT_GT(r->later_malloc, r->steps - 1) << "fewer than one allocation per step: update "
-                                                "docs/performance.md";
+  // The RK hybrids still build their temporaries as fresh Eigen objects on every step.
+  for (const auto* r : {&f, &g}) EXPECT_GT(r->first.later_malloc, r->first.steps - 1);
+  for (const auto* r : {&a, &b, &c, &d, &e}) {
+    EXPECT_GT(r->first.first_step_malloc, 0) << "the workspaces are sized on the first step";
+    EXPECT_EQ(r->again.first_step_malloc + r->again.later_malloc, 0);
+    EXPECT_EQ(r->again.first_step_new + r->again.later_new, 0);
+  }
+  // A 1×1 problem has one size: with scalar_lcp nothing grows after the first step.
+  EXPECT_EQ(b.first.later_malloc, 0);
+  EXPECT_EQ(b.first.later_new, 0);
+}
+
+// lemke_lcp<dynamic> keeps its work arrays in a grow-only workspace: once it has solved a problem
+// of the largest size, it solves problems of any size up to that one without allocating, as a
+// time-stepping scheme's active sets of varying size need. Cold starts (pivoting, then the LU
+// refinement of the terminal basis), an accepted warm start and a rejected one (pivoting after
+// the warm start's LU), against independent answers.
+TEST(NoAllocation, LemkeDynamicAcrossSizes) {
+  enum class start { cold, solution, all_positive };
+  struct lcp_case {
+    Eigen::MatrixXd W;
+    Eigen::VectorXd q, start_z, z, answer;
+    start kind = start::cold;
+    nsts::lcp_report fixed, report;
+  };
+  const std::pair<Eigen::Index, start> specs[] = {{5, start::cold},     {2, start::cold},
+                                                  {5, start::solution}, {3, start::cold},
+                                                  {1, start::cold},     {4, start::all_positive}};
+  std::vector<lcp_case> cases;
+  const nsts::enumerative_lcp<> enumeration;
+  nsts::lemke_lcp<8> fixed;  // the fixed-size path, for the pivot counts
+  nsts::lemke_lcp<8> fixed_unrefined;
+  fixed_unrefined.refine = false;
+  bool refinement_needed = false;
+  for (std::size_t c = 0; c < std::size(specs); ++c) {
+    const Eigen::Index n = specs[c].first;
+    lcp_case p;
+    p.kind = specs[c].second;
+    Eigen::MatrixXd A(n, n);  // W = A Aᵀ + I: symmetric positive definite, a P-matrix
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        A(i, j) = std::sin(1.0 + static_cast<double>(3 * i + 7 * j + 11 * static_cast<long>(c)));
+    p.W = A * A.transpose() + Eigen::MatrixXd::Identity(n, n);
+    p.q.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      p.q(i) = std::cos(2.0 + static_cast<double>(5 * i + 13 * static_cast<long>(c)));
+    p.q(0) = -std::abs(p.q(0)) - 0.5;  // at least one contact pushed in: Lemke pivots
+    if (n > 2) p.q(n - 1) = std::abs(p.q(n - 1)) + 0.5;  // and one pulled away
+    Eigen::VectorXd e;
+    ASSERT_TRUE(enumeration.solve(p.W, p.q, e).ok());
+    p.answer = e;
+    if (p.kind == start::cold) {
+      p.start_z = Eigen::VectorXd::Zero(n);  // no positive entry: no warm start
+    } else if (p.kind == start::solution) {
+      p.start_z = p.answer;
+    } else {
+      p.start_z = Eigen::VectorXd::Ones(n);
+    }
+    Eigen::VectorXd zf = p.start_z;
+    p.fixed = fixed.solve(p.W, p.q, zf);
+    ASSERT_TRUE(p.fixed.ok());
+    if (p.kind == start::cold) {
+      Eigen::VectorXd zu;
+      const nsts::lcp_report u = fixed_unrefined.solve(p.W, p.q, zu);
+      refinement_needed = refinement_needed || (u.ok() && u.residual > 0.0);
+    }
+    p.z = p.start_z;
+    cases.push_back(std::move(p));
+  }
+  ASSERT_TRUE(refinement_needed) << "no cold start whose tableau z the LU refinement improves on";
+  ASSERT_EQ(cases[2].fixed.iterations, 0) << "the warm start from the solution is accepted";
+  ASSERT_GT(cases[5].fixed.iterations, 0) << "the all-positive warm start is rejected";
+
+  const nsts::lemke_lcp<dynamic> lemke;
+  for (lcp_case& p : cases) {  // warm-up: the workspace grows to n = 5 on the first problem
+    p.z = p.start_z;
+    EXPECT_TRUE(lemke.solve(p.W, p.q, p.z).ok());
+  }
+  bool guard_fired = false;
+  const long n0 = g_operator_new, m0 = g_malloc;
+  try {
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (lcp_case& p : cases) {
+      p.z = p.start_z;  // same size: no allocation
+      p.report = lemke.solve(p.W, p.q, p.z);
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+  } catch (const std::logic_error&) {
+    Eigen::internal::set_is_malloc_allowed(true);
+    guard_fired = true;
+  }
+  const long new_calls = g_operator_new - n0, malloc_calls = g_malloc - m0;
+  EXPECT_FALSE(guard_fired) << "Eigen's no-malloc guard fired";
+  EXPECT_EQ(new_calls, 0);
+  EXPECT_EQ(malloc_calls, 0);
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const lcp_case& p = cases[c];
+    SCOPED_TRACE("problem " + std::to_string(c) + ", n = " + std::to_string(p.q.size()));
+    EXPECT_EQ(p.report.status, nsts::lcp_status::solved);
+    EXPECT_EQ(p.report.iterations, p.fixed.iterations) << "same pivots as lemke_lcp<8>";
+    ASSERT_EQ(p.z.size(), p.q.size());
+    EXPECT_LE((p.z - p.answer).lpNorm<Eigen::Infinity>(),
+              1e-12 * p.answer.lpNorm<Eigen::Infinity>());
+    EXPECT_LE(nsts::lcp_residual(p.W, p.q, p.z).scaled, 1e-10);
   }
 }
 

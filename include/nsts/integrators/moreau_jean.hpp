@@ -16,6 +16,39 @@
 #include <nsts/model/concepts.hpp>
 
 namespace nsts {
+namespace detail {
+
+/// dst = src; for run-time sizes a swap of the buffers instead (src then holds dst's old
+/// coefficients, of the same size: no copy, no allocation). For the work vectors of a step.
+template <class V>
+void commit(V& dst, V& src) {
+  if constexpr (V::SizeAtCompileTime == dynamic) {
+    if (dst.size() == src.size()) {
+      dst.swap(src);
+      return;
+    }
+  }
+  dst = src;
+}
+
+template <class C, class = void>
+struct has_offset : std::false_type {};
+template <class C>
+struct has_offset<C, std::void_t<decltype(std::declval<const C&>().offset())>> : std::true_type {};
+
+/// out = g(q) for constraints `c`; linear ones (g = Hᵀq + w, with `offset()`) without the
+/// vector `gap` returns (no temporary for run-time sizes).
+template <class C, class VecQ, class VecG>
+void gap_into(const C& c, const VecQ& q, VecG& out) {
+  if constexpr (has_offset<C>::value) {
+    out.noalias() = c.jacobian().transpose() * q;
+    out += c.offset();
+  } else {
+    out = c.gap(q);
+  }
+}
+
+}  // namespace detail
 
 /// Parameters of the Moreau–Jean scheme. Defaults θ = γ = 1/2 (the activation rule of
 /// Siconos's MoreauJeanOSI).
@@ -91,34 +124,20 @@ class moreau_jean {
   /// Impulses `P_{k+1}` of the last successful step (zero on inactive contacts).
   const contact_vector& impulse() const noexcept { return P_; }
 
-  /// Advances `x` by one step of size `h` (x.t += h on success; x untouched on failure).
+  /// Advances `x` by one step of size `h` (x.t += h on success; x untouched on failure). With
+  /// run-time sizes the new q and v are swapped in from the stepper's workspace: `x.q.data()`
+  /// and `x.v.data()` change from one step to the next (sizes do not).
   step_result step(state_type& x, double h) {
     check_step_input(x, h);
-    step_result r;
-    // The trial state and impulses live in the workspace (sized on the first step: run-time
-    // sizes allocate then, not on every step); fully initialized, so failure paths never read
-    // a stale coefficient.
-    state_type& next = next_;
-    next.t = x.t + h;
-    next.q = x.q;
-    next.v = x.v;
-    contact_vector& P = P_trial_;
-    P = P_;
-    if constexpr (Model::is_lti) {
-      step_lti(x, h, next, P, r);
+    // The step's work vectors: locals for compile-time sizes (registers, no heap), the member
+    // workspace for run-time sizes (sized on the first step: they allocate then, not on every
+    // step).
+    if constexpr (fixed_sizes) {
+      workspace w;
+      return step_with(x, h, w);
     } else {
-      step_nonlinear(x, h, next, P, r);
+      return step_with(x, h, ws_);
     }
-    if (r.ok() && !(next.q.allFinite() && next.v.allFinite())) {
-      r.status = step_status::non_finite;
-    }
-    if (r.ok()) {
-      x.t = next.t;
-      x.q = next.q;
-      x.v = next.v;
-      P_ = P;
-    }
-    return r;
   }
 
  private:
@@ -133,6 +152,40 @@ class moreau_jean {
 
   using force_type = typename Model::force_type;
   using matrix_nn = matrix<N, N>;
+
+  static constexpr bool fixed_sizes = N != dynamic && M != dynamic;
+  /// The trial state and impulses of a step, and the LTI step's intermediate vectors.
+  struct workspace {
+    state_type next;
+    contact_vector P, Uk, gbar, b;
+    vector_type v_free;
+    detail::active_lcp_workspace<max_active> lcp;  // the active-set extraction
+  };
+
+  // The step proper: writes the trial state into w.next and w.P (every coefficient, on every
+  // path that reports success; failure paths leave them unread) and commits them to x and P_
+  // on success only.
+  step_result step_with(state_type& x, double h, workspace& w) {
+    step_result r;
+    w.next.t = x.t + h;
+    w.P = P_;  // the warm start of the LCP
+    if constexpr (Model::is_lti) {
+      step_lti(x, h, w, r);
+    } else {
+      step_nonlinear(x, h, w, r);
+    }
+    if (r.ok() && !(w.next.q.allFinite() && w.next.v.allFinite())) {
+      r.status = step_status::non_finite;
+    }
+    if (r.ok()) {
+      x.t = w.next.t;
+      detail::commit(x.q, w.next.q);
+      detail::commit(x.v, w.next.v);
+      detail::commit(P_, w.P);
+    }
+    return r;
+  }
+
 
   // ---- LTI fast path ------------------------------------------------------------------------
   static constexpr bool lti_has_C = Model::is_lti && detail::force_has_damping<force_type>();
@@ -206,14 +259,13 @@ class moreau_jean {
     if constexpr (lti_constant_load) a_ = h * mhat_solve(model_.force().load(0.0), q);
   }
 
-  void step_lti(const state_type& x, double h, state_type& next, contact_vector& P,
-                step_result& r) {
+  void step_lti(const state_type& x, double h, workspace& w, step_result& r) {
     prepare_lti(h, x.q);
     const auto& H = model_.constraints().jacobian();
     const auto& rho = model_.impact_law().restitution();
     const double th = p_.theta;
     // Products into the workspace (noalias: no temporaries).
-    vector_type& v_free = v_free_;  // = B v + D q + a (prepare_free_map)
+    vector_type& v_free = w.v_free;  // = B v + D q + a (prepare_free_map)
     if constexpr (lti_has_C || lti_has_K) {
       v_free.noalias() = B_ * x.v;
     } else {
@@ -226,19 +278,17 @@ class moreau_jean {
       v_free += mhat_solve(vector_type(h * model_.force().load(x.t + th * h)), x.q);
     }
     r.work.force_evaluations = 1;
-    contact_vector& Uk = Uk_;
-    contact_vector& gbar = gbar_;
-    contact_vector& b = b_;
+    contact_vector& Uk = w.Uk;
+    contact_vector& gbar = w.gbar;
+    contact_vector& b = w.b;
+    contact_vector& P = w.P;
+    state_type& next = w.next;
     Uk.noalias() = H.transpose() * x.v;
-    if constexpr (has_offset<typename Model::constraints_type>::value) {
-      gbar.noalias() = H.transpose() * x.q;  // g(q) = Hᵀq + w, without a returned vector
-      gbar += model_.constraints().offset() + (h * p_.gamma) * Uk;
-    } else {
-      gbar = model_.constraints().gap(x.q) + (h * p_.gamma) * Uk;
-    }
+    detail::gap_into(model_.constraints(), x.q, gbar);
+    gbar += (h * p_.gamma) * Uk;
     b.noalias() = H.transpose() * v_free;
     b += rho.cwiseProduct(Uk);
-    if (!solve_lcp(W_, b, (gbar.array() <= 0.0), P, r)) {
+    if (!solve_lcp(W_, b, (gbar.array() <= 0.0), P, w.lcp, r)) {
       r.status = step_status::lcp_failed;
       return;
     }
@@ -247,18 +297,13 @@ class moreau_jean {
     next.q = x.q + h * ((1.0 - th) * x.v + th * next.v);
   }
 
-  template <class C, class = void>
-  struct has_offset : std::false_type {};
-  template <class C>
-  struct has_offset<C, std::void_t<decltype(std::declval<const C&>().offset())>>
-      : std::true_type {};
-
   // The step's LCP on the active contacts: extracted dense sub-problem, or in place on the
   // sparse W with the backend's solve_active (no extraction, O(nnz) per sweep).
   template <class MatW, class Mask>
   bool solve_lcp(const MatW& W, const contact_vector& b, const Mask& active, contact_vector& P,
-                 step_result& r) const {
+                 detail::active_lcp_workspace<max_active>& ws, step_result& r) const {
     if constexpr (sparse) {
+      static_cast<void>(ws);  // no extraction: the backend works in place
       r.active_contacts = static_cast<int>(active.count());
       if (r.active_contacts == 0) {
         P.setZero();
@@ -270,13 +315,14 @@ class moreau_jean {
       return rep.ok();
     } else {
       return detail::solve_active_lcp<max_active>(backend_, W, b, active, P, r.work,
-                                                  r.active_contacts);
+                                                  r.active_contacts, ws);
     }
   }
 
   // ---- nonlinear path -----------------------------------------------------------------------
-  void step_nonlinear(const state_type& x, double h, state_type& next, contact_vector& P,
-                      step_result& r) {
+  void step_nonlinear(const state_type& x, double h, workspace& w, step_result& r) {
+    state_type& next = w.next;
+    contact_vector& P = w.P;
     const auto& sys = model_;
     const auto& rho = sys.impact_law().restitution();
     const double th = p_.theta;
@@ -310,7 +356,7 @@ class moreau_jean {
         const auto W = (G.transpose() * JinvG).eval();
         const contact_vector b = G.transpose() * v_free + rho.cwiseProduct(Uk);
         if (!detail::solve_active_lcp<max_active>(backend_, W, b, active, P, r.work,
-                                                  r.active_contacts)) {
+                                                  r.active_contacts, w.lcp)) {
           r.status = step_status::lcp_failed;
           return;
         }
@@ -339,10 +385,8 @@ class moreau_jean {
   std::conditional_t<lti_mhat_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu_{};
   minvh_type MinvH_;
   delassus_type W_;
-  // Per-step work vectors (see step()).
-  state_type next_;
-  contact_vector P_trial_, Uk_, gbar_, b_;
-  vector_type v_free_;
+  // Per-step work vectors of run-time sizes (see step()).
+  std::conditional_t<fixed_sizes, char, workspace> ws_{};
   // The free-velocity map of prepare_free_map (empty placeholders when unused).
   std::conditional_t<lti_has_C || lti_has_K, matrix_nn, char> B_{};
   std::conditional_t<lti_has_K, matrix_nn, char> D_{};

@@ -59,31 +59,57 @@ class moreau_jean_projected {
   /// Projection multipliers τ of the last step.
   const contact_vector& projection_multiplier() const noexcept { return tau_; }
 
+  /// Advances `x` by one step (x untouched on failure). With run-time sizes, as for
+  /// moreau_jean, the new q and v are swapped in from a workspace (`x.q.data()` changes).
   step_result step(state_type& x, double h) {
-    state_type trial = x;
-    step_result r = base_.step(trial, h);
-    if (!r.ok()) return r;
-    contact_vector tau = contact_vector::Zero(tau_.size());
-    if (!project(trial.q, tau, r.work)) {
-      r.status = step_status::projection_failed;
-      return r;  // base_ keeps its impulse memory, but the state is untouched
+    if constexpr (fixed_sizes) {
+      workspace w;
+      return step_with(x, h, w);
+    } else {
+      return step_with(x, h, ws_);
     }
-    tau_ = tau;
-    x = std::move(trial);
-    return r;
   }
 
  private:
   // Constant M and G: W₀ = GᵀM⁻¹G and M⁻¹G are constants of the run, computed once.
   static constexpr bool constant_metric =
       Model::inertia_type::is_constant && Model::constraints_type::is_linear;
+  static constexpr bool fixed_sizes = N != dynamic && M != dynamic;
+  static constexpr int max_active = base_type::max_active;
 
-  bool project(vector_type& q, contact_vector& tau, work_counters& work) {
+  /// The trial state, the multipliers and the projection's work vectors (locals for
+  /// compile-time sizes; a member, sized on the first step, for run-time sizes).
+  struct workspace {
+    state_type trial;
+    contact_vector tau, g, dtau;
+    Eigen::Array<bool, M, 1> active;
+    detail::active_lcp_workspace<max_active> lcp;
+  };
+
+  step_result step_with(state_type& x, double h, workspace& w) {
+    w.trial.t = x.t;
+    w.trial.q = x.q;
+    w.trial.v = x.v;
+    step_result r = base_.step(w.trial, h);
+    if (!r.ok()) return r;
+    w.tau.setZero(tau_.size());
+    if (!project(w.trial.q, w, r.work)) {
+      r.status = step_status::projection_failed;
+      return r;  // base_ keeps its impulse memory, but the state is untouched
+    }
+    detail::commit(tau_, w.tau);
+    x.t = w.trial.t;
+    detail::commit(x.q, w.trial.q);
+    detail::commit(x.v, w.trial.v);
+    return r;
+  }
+
+  bool project(vector_type& q, workspace& w, work_counters& work) {
     const auto& sys = base_.model();
     const auto& cons = sys.constraints();
     for (int it = 0; it < pp_.max_iterations; ++it) {
-      const contact_vector g = cons.gap(q);
-      if ((g.array() >= -pp_.tolerance).all()) return true;
+      detail::gap_into(cons, q, w.g);
+      if ((w.g.array() >= -pp_.tolerance).all()) return true;
       if constexpr (!constant_metric) {
         const auto G = cons.jacobian(q);
         MinvG_ = sys.inertia().solve(q, G);
@@ -91,17 +117,18 @@ class moreau_jean_projected {
       }
       // Active contacts: those violated now, plus those with a multiplier already (so that an
       // enlargement never releases a contact the previous pass closed).
-      const auto active = ((g.array() < 0.0) || (tau.array() > 0.0)).eval();
-      contact_vector dtau = contact_vector::Zero(g.size());
+      w.active = (w.g.array() < 0.0) || (w.tau.array() > 0.0);
+      w.dtau.setZero(w.g.size());
       int n_active = 0;
-      if (!detail::solve_active_lcp<base_type::max_active>(backend_, W0_, g, active, dtau, work,
-                                                           n_active)) {
+      if (!detail::solve_active_lcp<max_active>(backend_, W0_, w.g, w.active, w.dtau, work,
+                                                n_active, w.lcp)) {
         return false;
       }
-      q += MinvG_ * dtau;
-      tau += dtau;
+      q.noalias() += MinvG_ * w.dtau;
+      w.tau += w.dtau;
     }
-    return (cons.gap(q).array() >= -pp_.tolerance).all();
+    detail::gap_into(cons, q, w.g);
+    return (w.g.array() >= -pp_.tolerance).all();
   }
 
   base_type base_;
@@ -110,6 +137,7 @@ class moreau_jean_projected {
   contact_vector tau_;
   matrix<N, M> MinvG_;
   matrix<M, M> W0_;
+  std::conditional_t<fixed_sizes, char, workspace> ws_{};
 };
 
 }  // namespace nsts

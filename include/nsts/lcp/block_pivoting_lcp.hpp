@@ -82,30 +82,115 @@ lcp_status block_pivoting(bpp_iterate& it, int trials_allowed, int max_iteration
   return lcp_status::iteration_limit;
 }
 
-/// W is symmetric to round-off (relative 1e-12 of its largest entry).
+/// W is symmetric to round-off (relative 1e-12 of its largest entry), for a compressed W:
+/// each entry against its transpose, looked up by binary search (no copy of W).
 inline bool sparse_is_symmetric(const Eigen::SparseMatrix<double>& W) {
-  const Eigen::SparseMatrix<double> Wt = W.transpose();
-  const Eigen::SparseMatrix<double> D = W - Wt;
   double scale = 1e-300, asym = 0.0;
   for (Eigen::Index j = 0; j < W.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator e(W, j); e; ++e)
+    for (Eigen::SparseMatrix<double>::InnerIterator e(W, j); e; ++e) {
       scale = std::max(scale, std::abs(e.value()));
-  for (Eigen::Index j = 0; j < D.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator e(D, j); e; ++e)
-      asym = std::max(asym, std::abs(e.value()));
+      if (e.row() != j) asym = std::max(asym, std::abs(e.value() - W.coeff(j, e.row())));
+    }
   return asym <= 1e-12 * scale;
 }
 
-/// The indices with `mask(i)` true, in increasing order.
-template <class Mask>
-Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> indices_where(const Mask& mask, Eigen::Index n) {
-  Eigen::Index count = 0;
-  for (Eigen::Index i = 0; i < n; ++i) count += mask(i) ? 1 : 0;
-  Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> idx(count);
+/// The indices with `mask(i)` true (i < n), in increasing order, into `idx(0..count−1)`;
+/// `idx` grows to n when shorter (a buffer reused from call to call). Returns the count.
+template <class Mask, class Index>
+Eigen::Index indices_where(const Mask& mask, Eigen::Index n, Index& idx) {
+  if (idx.size() < n) idx.resize(n);
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < n; ++i)
     if (mask(i)) idx(k++) = i;
-  return idx;
+  return k;
+}
+
+/// out = A(sel, sel) for the k sorted indices `sel(0..k−1)` of a column-major sparse A, with
+/// `local(i)` the position of i in sel (−1 when not selected), written directly in compressed
+/// form (the rows stay sorted): O(nnz of the selected columns), and no allocation when `out`
+/// already has k columns and room for the entries.
+template <class Sel, class Local>
+void extract_principal(const Eigen::SparseMatrix<double>& A, const Sel& sel, Eigen::Index k,
+                       const Local& local, Eigen::SparseMatrix<double>& out) {
+  Eigen::Index upper = 0;
+  for (Eigen::Index a = 0; a < k; ++a)
+    upper += A.outerIndexPtr()[sel(a) + 1] - A.outerIndexPtr()[sel(a)];
+  out.resize(k, k);
+  out.resizeNonZeros(upper);
+  int* outer = out.outerIndexPtr();
+  int* inner = out.innerIndexPtr();
+  double* value = out.valuePtr();
+  int nz = 0;
+  for (Eigen::Index a = 0; a < k; ++a) {
+    outer[a] = nz;
+    for (Eigen::SparseMatrix<double>::InnerIterator e(A, sel(a)); e; ++e) {
+      const Eigen::Index i = local(e.row());
+      if (i < 0) continue;
+      inner[nz] = static_cast<int>(i);
+      value[nz] = e.value();
+      ++nz;
+    }
+  }
+  outer[k] = nz;
+  out.resizeNonZeros(nz);
+}
+
+/// LDLᵀ of a symmetric band matrix of half-bandwidth `bw`, in the natural order (no fill
+/// outside the band), on storage reused from call to call: column j of the lower band in
+/// `L(0..bw, j)` (L(0, j) the pivot d_j). O(n·bw²) to factorize, O(n·bw) to solve; no
+/// pivoting, as the simplicial LDLᵀ it stands for (a zero pivot is a failure: W_FF singular).
+struct banded_ldlt {
+  Eigen::MatrixXd L;
+  Eigen::Index n = 0, bw = 0;
+
+  /// Sizes the storage for n × n with half-bandwidth bw and clears it (allocates only when it
+  /// grows).
+  void reset(Eigen::Index size, Eigen::Index half_bandwidth) {
+    n = size;
+    bw = half_bandwidth;
+    if (L.rows() != bw + 1 || L.cols() < n) L.resize(bw + 1, n);
+    L.leftCols(n).setZero();
+  }
+  /// Entry (i, j), i ≥ j, i − j ≤ bw, of the matrix (before factorize).
+  double& lower(Eigen::Index i, Eigen::Index j) { return L(i - j, j); }
+
+  bool factorize() {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Eigen::Index p0 = std::max<Eigen::Index>(0, j - bw);
+      double dj = L(0, j);
+      for (Eigen::Index p = p0; p < j; ++p) dj -= L(j - p, p) * L(j - p, p) * L(0, p);
+      if (dj == 0.0 || !std::isfinite(dj)) return false;
+      L(0, j) = dj;
+      const Eigen::Index i1 = std::min(n - 1, j + bw);
+      for (Eigen::Index i = j + 1; i <= i1; ++i) {
+        double lij = L(i - j, j);
+        for (Eigen::Index p = std::max<Eigen::Index>(0, i - bw); p < j; ++p)
+          lij -= L(i - p, p) * L(j - p, p) * L(0, p);
+        L(i - j, j) = lij / dj;
+      }
+    }
+    return true;
+  }
+  /// x ← A⁻¹x in place.
+  template <class Vec>
+  void solve_in_place(Vec& x) const {
+    for (Eigen::Index j = 0; j < n; ++j) {  // L y = x
+      const Eigen::Index i1 = std::min(n - 1, j + bw);
+      for (Eigen::Index i = j + 1; i <= i1; ++i) x(i) -= L(i - j, j) * x(j);
+    }
+    for (Eigen::Index j = 0; j < n; ++j) x(j) /= L(0, j);  // D
+    for (Eigen::Index j = n - 1; j >= 0; --j) {  // Lᵀ x = y
+      const Eigen::Index i1 = std::min(n - 1, j + bw);
+      for (Eigen::Index i = j + 1; i <= i1; ++i) x(j) -= L(i - j, j) * x(i);
+    }
+  }
+};
+
+/// z.setZero() at size n, for a plain vector (resized) or a view of that size.
+template <class VecZ>
+void set_zero(Eigen::MatrixBase<VecZ>& z, Eigen::Index n) {
+  if (z.size() != n) z.derived().resize(n);
+  z.setZero();
 }
 
 }  // namespace detail
@@ -125,11 +210,19 @@ Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> indices_where(const Mask& mask, E
 /// z = 0; the Lemke backend covers positive semidefinite matrices.
 ///
 /// **Linear algebra.** Dense W: LDLᵀ with pivoting (symmetric W) or partial-pivoting LU, on the
-/// extracted W_FF. Sparse W (`Eigen::SparseMatrix<double>`, column-major): W_FF extracted in
-/// O(nnz) and factorized by a simplicial LDLᵀ (symmetric W: in the natural order when W_FF is
-/// banded, bandwidth ≤ banded_natural_order, else after an AMD ordering) or SparseLU;
-/// for the tridiagonal Delassus matrix of the bead column that is O(|F|) per iteration. Memory
-/// and time are allocated per call (dynamic sizes only: `max_size = dynamic`).
+/// extracted W_FF. Sparse W (`Eigen::SparseMatrix<double>`, column-major): symmetric W_AA of
+/// half-bandwidth ≤ banded_natural_order (a chain of contacts) is factorized by a band LDLᵀ
+/// in the natural order, loaded from W_AA's columns without extracting W_FF — for the
+/// tridiagonal Delassus matrix of the bead column O(|F|) per iteration; other patterns extract
+/// W_FF in O(nnz) and factorize it by Eigen's simplicial LDLᵀ after an AMD ordering (symmetric)
+/// or SparseLU.
+///
+/// **Memory.** The sparse solve keeps its work vectors in a workspace (a `mutable` member
+/// reused from call to call): on the banded path nothing is allocated while the number of
+/// active indices stays the same (resting contacts); a new count resizes the vectors of that
+/// length. The general pattern's factorizations and the dense path allocate per call. A
+/// backend object is therefore not to be used from two threads at once (copy it: a copy
+/// copies the workspace).
 ///
 /// **Tunables.** `tolerance` (scaled natural-map residual accepted as solved, also the
 /// feasibility slack δ_i = tolerance · (|q_i| + Σ_j |W_ij||z_j|)), `max_iterations` (factorizations),
@@ -179,11 +272,11 @@ struct block_pivoting_lcp {
     const bool symmetric = (Wd - Wd.transpose()).cwiseAbs().maxCoeff() <=
                            1e-12 * std::max(Wd.cwiseAbs().maxCoeff(), 1e-300);
     const Eigen::VectorXd qd = q;
+    Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> f;
     const auto solve_free = [&](const Eigen::Array<bool, Eigen::Dynamic, 1>& free,
                                 Eigen::VectorXd& zz) {
-      const auto f = detail::indices_where(free, n);
+      const Eigen::Index nf = detail::indices_where(free, n, f);
       zz.setZero(n);
-      const Eigen::Index nf = f.size();
       if (nf == 0) return true;
       Eigen::MatrixXd S(nf, nf);
       Eigen::VectorXd r(nf);
@@ -208,7 +301,9 @@ struct block_pivoting_lcp {
       dd.noalias() = Wd.cwiseAbs() * zz.cwiseAbs();
       dd = tolerance * (dd + qd.cwiseAbs());
     };
-    return finish(W, q, z, solve_free, apply, rep);
+    detail::bpp_iterate it;
+    Eigen::VectorXd res_w, res_s;
+    return finish(W, q, z, it, res_w, res_s, solve_free, apply, rep);
   }
 
   /// Sparse W (column-major). On entry `z` may hold a warm start (size n) or be empty.
@@ -232,29 +327,35 @@ struct block_pivoting_lcp {
       rep.status = lcp_status::not_applicable;
       return rep;
     }
+    sparse_workspace& ws = ws_;
     // Local numbering of the active indices: act(a) is the a-th one, pos(i) its local index
     // (−1 off A).
-    const auto act = detail::indices_where(active, n);
-    const Eigen::Index k = act.size();
-    Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> pos = decltype(pos)::Constant(n, -1);
-    for (Eigen::Index a = 0; a < k; ++a) pos(act(a)) = a;
-    Eigen::VectorXd qa(k);
-    for (Eigen::Index a = 0; a < k; ++a) qa(a) = q.coeff(act(a));
-    // W_AA, in the local numbering: W itself when every index is active (no copy).
-    Eigen::SparseMatrix<double> w_local;
-    if (k != n) {
-      std::vector<Eigen::Triplet<double>> t;
-      for (Eigen::Index a = 0; a < k; ++a)
-        for (inner_iterator e(W, act(a)); e; ++e)
-          if (pos(e.row()) >= 0) t.emplace_back(pos(e.row()), a, e.value());
-      w_local.resize(k, k);
-      w_local.setFromTriplets(t.begin(), t.end());
-    } else if (!W.isCompressed()) {
-      w_local = W;
-      w_local.makeCompressed();
+    const Eigen::Index k = detail::indices_where(active, n, ws.act);
+    const auto act = ws.act.head(k);
+    if (ws.pos.size() != n) ws.pos.resize(n);
+    ws.pos.setConstant(-1);
+    for (Eigen::Index a = 0; a < k; ++a) ws.pos(act(a)) = a;
+    if (ws.qa.size() != k) ws.qa.resize(k);
+    const Eigen::VectorXd& qa = ws.qa;
+    for (Eigen::Index a = 0; a < k; ++a) ws.qa(a) = q.coeff(act(a));
+    // W_AA, in the local numbering: W itself when every index is active and W is compressed
+    // (no copy).
+    const bool in_place = k == n && W.isCompressed();
+    if (!in_place) {
+      if (W.isCompressed()) {
+        detail::extract_principal(W, act, k, ws.pos, ws.w_local);
+      } else {
+        ws.w_local = W;  // uncompressed input (rare): compressed copy first
+        ws.w_local.makeCompressed();
+        if (k != n) {
+          ws.w_compressed.swap(ws.w_local);
+          detail::extract_principal(ws.w_compressed, act, k, ws.pos, ws.w_local);
+        }
+      }
     }
-    const Eigen::SparseMatrix<double>& Wa = k != n || !W.isCompressed() ? w_local : W;
-    Eigen::VectorXd za(k);
+    const Eigen::SparseMatrix<double>& Wa = in_place ? W : ws.w_local;
+    Eigen::VectorXd& za = ws.za;
+    if (za.size() != k) za.resize(k);
     if (z.size() == n) {
       for (Eigen::Index a = 0; a < k; ++a) za(a) = z.coeff(act(a));
     } else {
@@ -269,53 +370,50 @@ struct block_pivoting_lcp {
         (Wa.nonZeros() > 0 && !Wa.coeffs().head(Wa.nonZeros()).allFinite())) {
       za.setZero();
       rep.status = lcp_status::bad_input;
-      rep.residual = lcp_residual(Wa, qa, za).scaled;
+      rep.residual = lcp_residual(Wa, qa, za, ws.res_w, ws.res_s).scaled;
       return scatter(rep);
     }
     if (k == 0) return scatter(rep);
     const bool symmetric = detail::sparse_is_symmetric(Wa);
-    const auto band_of = [](const Eigen::SparseMatrix<double>& A) {
-      Eigen::Index bw = 0;
-      for (Eigen::Index j = 0; j < A.outerSize(); ++j)
-        for (inner_iterator e(A, j); e; ++e) bw = std::max(bw, std::abs(e.row() - j));
-      return bw;
-    };
-    const Eigen::Index band_all = band_of(Wa);
-    Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> fmap(k);  // local index → index in F, or −1
-    std::vector<Eigen::Triplet<double>> t;
+    Eigen::Index band_all = 0;
+    for (Eigen::Index j = 0; j < Wa.outerSize(); ++j)
+      for (inner_iterator e(Wa, j); e; ++e) band_all = std::max(band_all, std::abs(e.row() - j));
+    // Removing rows and columns never widens a band: every W_FF is banded when W_AA is.
+    const bool banded = symmetric && band_all <= banded_natural_order;
+    if (ws.fmap.size() != k) ws.fmap.resize(k);
+    if (ws.r.size() < k) ws.r.resize(k);
     const auto solve_free = [&](const Eigen::Array<bool, Eigen::Dynamic, 1>& free,
                                 Eigen::VectorXd& zz) {
-      const auto f = detail::indices_where(free, k);
-      const Eigen::Index nf = f.size();
-      fmap.setConstant(-1);
-      for (Eigen::Index b = 0; b < nf; ++b) fmap(f(b)) = b;
+      const Eigen::Index nf = detail::indices_where(free, k, ws.f);
+      const auto f = ws.f.head(nf);
+      ws.fmap.setConstant(-1);
+      for (Eigen::Index b = 0; b < nf; ++b) ws.fmap(f(b)) = b;
       zz.setZero(k);
       if (nf == 0) return true;
-      Eigen::VectorXd r(nf);
+      auto r = ws.r.head(nf);
       for (Eigen::Index b = 0; b < nf; ++b) r(b) = -qa(f(b));
-      // W_FF: W_AA itself when F is every active index (a resting scene), else extracted.
-      Eigen::SparseMatrix<double> s_free;
-      Eigen::Index bandwidth = band_all;
-      if (nf != k) {
-        t.clear();
+      if (banded) {
+        // A chain of contacts: the band LDLᵀ in the natural order (no fill outside the band,
+        // nothing to order; AMD cost 4x the factorization on a tridiagonal W), loaded from
+        // W_AA's columns in F without extracting W_FF.
+        ws.band.reset(nf, band_all);
         for (Eigen::Index b = 0; b < nf; ++b)
-          for (inner_iterator e(Wa, f(b)); e; ++e)
-            if (fmap(e.row()) >= 0) t.emplace_back(fmap(e.row()), b, e.value());
-        s_free.resize(nf, nf);
-        s_free.setFromTriplets(t.begin(), t.end());
-        bandwidth = band_of(s_free);
+          for (inner_iterator e(Wa, f(b)); e; ++e) {
+            const Eigen::Index i = ws.fmap(e.row());
+            if (i >= b) ws.band.lower(i, b) = e.value();
+          }
+        if (!ws.band.factorize()) return false;
+        ws.band.solve_in_place(r);
+        if (!r.allFinite()) return false;
+        for (Eigen::Index b = 0; b < nf; ++b) zz(f(b)) = r(b);
+        return true;
       }
-      const Eigen::SparseMatrix<double>& S = nf != k ? s_free : Wa;
+      // General pattern: W_FF extracted (W_AA itself when F is every active index) and
+      // factorized by Eigen (simplicial LDLᵀ after AMD, or SparseLU), which allocates.
+      if (nf != k) detail::extract_principal(Wa, f, nf, ws.fmap, ws.s_free);
+      const Eigen::SparseMatrix<double>& S = nf != k ? ws.s_free : Wa;
       Eigen::VectorXd x;
-      if (symmetric && bandwidth <= banded_natural_order) {
-        // Banded (a chain of contacts): the natural order has no fill outside the band and
-        // costs nothing to compute; AMD costs 4x the factorization on a tridiagonal W.
-        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
-                              Eigen::NaturalOrdering<int>>
-            ldlt(S);
-        if (ldlt.info() != Eigen::Success) return false;
-        x = ldlt.solve(r);
-      } else if (symmetric) {
+      if (symmetric) {
         Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(S);
         if (ldlt.info() != Eigen::Success) return false;
         x = ldlt.solve(r);
@@ -330,11 +428,12 @@ struct block_pivoting_lcp {
       return true;
     };
     const auto apply = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& ww, Eigen::VectorXd& dd) {
-      ww.noalias() = Wa * zz + qa;
+      ww = qa;
+      ww.noalias() += Wa * zz;
       dd.noalias() = Wa.cwiseAbs() * zz.cwiseAbs();
       dd = tolerance * (dd + qa.cwiseAbs());
     };
-    rep = finish(Wa, qa, za, solve_free, apply, rep);
+    rep = finish(Wa, qa, za, ws.it, ws.res_w, ws.res_s, solve_free, apply, rep);
     return scatter(rep);
   }
 
@@ -343,19 +442,29 @@ struct block_pivoting_lcp {
     return tolerance > 0.0 && std::isfinite(tolerance) && max_iterations >= 1 && trials >= 0;
   }
 
+  /// Work storage of solve_active, reused from call to call (see the class comment).
+  struct sparse_workspace {
+    Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> act, pos, f, fmap;
+    Eigen::VectorXd qa, za, r, res_w, res_s;
+    Eigen::SparseMatrix<double> w_local, w_compressed, s_free;
+    detail::bpp_iterate it;
+    detail::banded_ldlt band;
+  };
+  mutable sparse_workspace ws_{};
+
   template <class MatW, class VecQ, class VecZ, class SolveFree, class Apply>
   lcp_report finish(const MatW& W, const VecQ& q, Eigen::MatrixBase<VecZ>& z,
+                    detail::bpp_iterate& it, Eigen::VectorXd& res_w, Eigen::VectorXd& res_s,
                     SolveFree&& solve_free, Apply&& apply, lcp_report rep) const {
     if (q.size() == 0 || q.minCoeff() >= 0.0) {  // z = 0 solves, whatever W
       z.derived().setZero(q.size());
       rep.iterations = 0;
-      rep.residual = lcp_residual(W, q, z).scaled;
+      rep.residual = lcp_residual(W, q, z, res_w, res_s).scaled;
       rep.status = lcp_status::solved;
       return rep;
     }
     // The start: F = {i : w_i ≤ δ_i} at the warm start z (projected on z ≥ 0; 0 when absent
     // or not finite), see the class comment.
-    detail::bpp_iterate it;
     it.z.setZero(q.size());
     if (z.size() == q.size() && z.allFinite()) it.z = z.derived().cwiseMax(0.0);
     apply(it.z, it.w, it.delta);
@@ -367,7 +476,7 @@ struct block_pivoting_lcp {
     } else {
       z.derived().setZero(q.size());
     }
-    rep.residual = lcp_residual(W, q, z).scaled;
+    rep.residual = lcp_residual(W, q, z, res_w, res_s).scaled;
     if (s == lcp_status::not_applicable) {
       rep.status = s;
     } else {

@@ -69,25 +69,15 @@ struct has_abs_product<
     std::void_t<decltype(std::declval<const MatW&>().abs_product(std::declval<const VecZ&>()))>>
     : std::true_type {};
 
-/// |W| |z| for a dense or sparse Eigen matrix, or an operator that provides `abs_product(z)`.
-template <class MatW, class VecZ>
-auto abs_product(const MatW& W, const VecZ& z) {
-  if constexpr (has_abs_product<MatW, VecZ>::value) {
-    return W.abs_product(z);
-  } else {
-    return (W.cwiseAbs() * z.cwiseAbs()).eval();
-  }
-}
-
 }  // namespace detail
 
-/// The residual every backend and every test uses, for dense or sparse `W` (any Eigen matrix
-/// type with a matrix–vector product and cwiseAbs, or an operator with `operator*` and
-/// `abs_product`). NaN in `z` or `w` gives an infinite residual, so a NaN solution can never
-/// pass a tolerance check.
-template <class MatW, class VecQ, class VecZ>
+/// lcp_residual with caller-provided work vectors `w` and `s` (plain vectors, resized to n: no
+/// allocation once they have that size; or views of size n, e.g. Eigen::Map on a workspace). The residual of a backend's answer is then free of
+/// temporaries for run-time sizes: w = Wz + q by a matrix-vector product, s = |W||z| column by
+/// column for dense W (|W| is not formed), by a lazy product for sparse W.
+template <class MatW, class VecQ, class VecZ, class VecWork>
 lcp_residual_value lcp_residual(const MatW& W, const Eigen::MatrixBase<VecQ>& q,
-                                const Eigen::MatrixBase<VecZ>& z) {
+                                const Eigen::MatrixBase<VecZ>& z, VecWork& w, VecWork& s) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   lcp_residual_value r;
   const Eigen::Index n = q.size();
@@ -95,9 +85,19 @@ lcp_residual_value lcp_residual(const MatW& W, const Eigen::MatrixBase<VecQ>& q,
     r.absolute = r.scaled = inf;
     return r;
   }
-  using vec = Eigen::Matrix<double, VecQ::RowsAtCompileTime, 1, 0, VecQ::MaxRowsAtCompileTime, 1>;
-  const vec w = W * z + q;
-  const vec s = detail::abs_product(W, z);
+  w.resize(n);
+  w.noalias() = W * z;
+  w += q;
+  if constexpr (detail::has_abs_product<MatW, VecZ>::value) {
+    s = W.abs_product(z);
+  } else if constexpr (std::is_same_v<typename MatW::StorageKind, Eigen::Sparse>) {
+    s.resize(n);
+    s.noalias() = W.cwiseAbs() * z.cwiseAbs();
+  } else {
+    s.resize(n);
+    s.setZero();
+    for (Eigen::Index j = 0; j < n; ++j) s += W.col(j).cwiseAbs() * std::abs(z.coeff(j));
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     const double ri = std::min(z.coeff(i), w.coeff(i));
     const bool finite = ri == ri && z.coeff(i) == z.coeff(i) && w.coeff(i) == w.coeff(i) &&
@@ -110,6 +110,19 @@ lcp_residual_value lcp_residual(const MatW& W, const Eigen::MatrixBase<VecQ>& q,
     r.scaled = std::max(r.scaled, a < inf && si > 0.0 ? a / si : inf);
   }
   return r;
+}
+
+/// The residual every backend and every test uses, for dense or sparse `W` (any Eigen matrix
+/// type with a matrix–vector product and cwiseAbs, or an operator with `operator*` and
+/// `abs_product`). NaN in `z` or `w` gives an infinite residual, so a NaN solution can never
+/// pass a tolerance check.
+/// Its work vectors are of q's size class (on the stack for compile-time bounds).
+template <class MatW, class VecQ, class VecZ>
+lcp_residual_value lcp_residual(const MatW& W, const Eigen::MatrixBase<VecQ>& q,
+                                const Eigen::MatrixBase<VecZ>& z) {
+  using vec = Eigen::Matrix<double, VecQ::RowsAtCompileTime, 1, 0, VecQ::MaxRowsAtCompileTime, 1>;
+  vec w, s;
+  return lcp_residual(W, q, z, w, s);
 }
 
 }  // namespace nsts

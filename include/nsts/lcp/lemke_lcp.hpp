@@ -4,14 +4,31 @@
 /// whose matrix is a P-matrix or positive semidefinite (possibly singular: redundant contacts).
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nsts/core/types.hpp>
 #include <nsts/lcp/lcp_result.hpp>
+#include <type_traits>
+#include <utility>
 
 namespace nsts {
+
+namespace detail {
+
+/// The grow-only workspace of lemke_lcp<dynamic>: one block of doubles and one of indices, sized
+/// for the largest problem solved so far (`capacity`) and mapped onto the work arrays of a solve
+/// of any size up to it (lemke_lcp's heap_frame).
+struct lemke_workspace {
+  Eigen::VectorXd reals;
+  Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> indices;
+  Eigen::Index capacity = 0;
+};
+
+/// A fixed-MaxN lemke_lcp keeps its work arrays on the stack: no workspace.
+struct lemke_no_workspace {};
+
+}  // namespace detail
 
 /// Lemke's complementary pivoting method (Lemke 1965; Cottle, Pang & Stone, *The Linear
 /// Complementarity Problem*, 1992, ch. 4) on the augmented problem
@@ -24,11 +41,19 @@ namespace nsts {
 /// solution) or the entering column has no positive entry (a secondary ray: `no_solution`).
 ///
 /// **Tableau.** Dense, `n × (2n + 2)`: columns `w`, `z`, `z₀`, right-hand side, started as
-/// `[I  −W  −d  q]`, in bounded Eigen types (`MaxRows = MaxN`, `MaxCols = 2·MaxN + 2`): a fixed
-/// `MaxN` never touches the heap (the tableau then lives on the stack, `8·MaxN·(2·MaxN + 2)`
-/// bytes, which Eigen's `EIGEN_STACK_ALLOCATION_LIMIT` of 128 KiB caps at `MaxN ≤ 90`; use
-/// `nsts::dynamic` beyond); a dynamic one allocates it once per call. Cost `O(n²)` per pivot,
-/// typically `O(n)` pivots.
+/// `[I  −W  −d  q]`. Cost `O(n²)` per pivot, typically `O(n)` pivots.
+///
+/// **Memory.** A fixed `MaxN` never touches the heap: the tableau and the other work arrays are
+/// bounded Eigen types on the stack (`MaxRows = MaxN`; about `24·MaxN²` bytes, the tableau's
+/// `8·MaxN·(2·MaxN + 2)` of them, which Eigen's `EIGEN_STACK_ALLOCATION_LIMIT` of 128 KiB caps at
+/// `MaxN ≤ 90`; use `nsts::dynamic` beyond). A dynamic one keeps them in a grow-only workspace
+/// (a `mutable` member, sized for the largest `n` solved so far, its *capacity* `c`: about
+/// `24·c²` bytes held until the object is destroyed), so that `solve` allocates only when `n`
+/// exceeds every earlier size, and not at all on a time-stepping scheme's sequence of active
+/// sets of varying size once the largest has been seen. (The caller's `z` is resized to `n`: a
+/// plain vector of another size reallocates, the caller's own allocation.) Because of that
+/// workspace, a `lemke_lcp` object must not be used by two threads at once, `const` though
+/// `solve` is: give each thread its own copy (a copy copies the workspace).
 ///
 /// **Anti-cycling.** Lexicographic minimum ratio test: among the rows with a positive entry `aᵢ`
 /// in the entering column, the leaving row minimises lexicographically the row `(bᵢ, (B⁻¹)ᵢ)/aᵢ`
@@ -77,7 +102,8 @@ namespace nsts {
 /// `n × n`, a covering vector of the wrong size or not positive) it is zero; on
 /// `not_applicable` (`n > MaxN`) it is left untouched.
 ///
-/// @tparam MaxN compile-time bound on n (`nsts::dynamic` for none); fixed bounds never allocate.
+/// @tparam MaxN compile-time bound on n (`nsts::dynamic` for none); fixed bounds never allocate,
+/// the dynamic one only to grow its workspace (see **Memory**).
 template <int MaxN = dynamic>
 struct lemke_lcp {
   static_assert(MaxN == dynamic ||
@@ -122,8 +148,12 @@ struct lemke_lcp {
          (covering.size() != n || !covering.allFinite() || !(covering.array() > 0.0).all()))) {
       z.derived().setZero(n);
       rep.status = lcp_status::bad_input;
-      rep.residual = n == W.rows() && n == W.cols() ? lcp_residual(W, q, z).scaled
-                                                    : std::numeric_limits<double>::infinity();
+      if (n == W.rows() && n == W.cols()) {
+        auto f = frame(n);
+        rep.residual = residual(W, q, z, f);
+      } else {
+        rep.residual = std::numeric_limits<double>::infinity();
+      }
       return rep;
     }
     if (n == 0 || q.minCoeff() >= 0.0) {  // trivial: z = 0, w = q ≥ 0
@@ -131,8 +161,9 @@ struct lemke_lcp {
       rep.residual = 0.0;
       return rep;
     }
-    if (z.size() == n && try_warm_start(W, q, z, rep)) return rep;
-    pivot_on_tableau(W, q, z, rep);
+    auto f = frame(n);
+    if (z.size() == n && try_warm_start(W, q, z, f, rep)) return rep;
+    pivot_on_tableau(W, q, z, f, rep);
     return rep;
   }
 
@@ -142,46 +173,161 @@ struct lemke_lcp {
   using row_t = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, max_cols>;
   using index_vector = Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1, 0, MaxN, 1>;
 
-  /// Solves `W_SS z_S = −q_S` on the support `S` (sorted indices), `z_{S^c} = 0`; returns the
-  /// result's scaled residual (infinite, with `out` zero, when the solve is not finite).
-  template <class MatW, class VecQ>
-  static double support_solve(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
-                              const index_vector& support, bounded_vector<MaxN>& out) {
-    const Eigen::Index n = q.size(), k = support.size();
-    out.setZero(n);
-    if (k > 0) {
-      bounded_matrix<MaxN> Wss(k, k);
-      bounded_vector<MaxN> rhs(k);
-      for (Eigen::Index a = 0; a < k; ++a) {
-        for (Eigen::Index b = 0; b < k; ++b) Wss(a, b) = W.coeff(support(a), support(b));
-        rhs(a) = -q.coeff(support(a));
-      }
-      const Eigen::PartialPivLU<bounded_matrix<MaxN>> lu(Wss);
-      const bounded_vector<MaxN> zs = lu.solve(rhs);
-      if (!zs.allFinite()) {
-        out.setZero(n);
-        return std::numeric_limits<double>::infinity();
-      }
-      for (Eigen::Index a = 0; a < k; ++a) out(support(a)) = zs(a);
+  /// The work arrays of one solve of size `n` (fixed `MaxN`): bounded Eigen types on the stack.
+  /// `T` the tableau (n × (2n + 2)), `row` and `col` a pivot's row and column, `num` and
+  /// `divisor` the ratio test's, `zt` the tableau's z, `zr` support_solve's, `lu` and `rhs` its
+  /// system (it uses their leading k × k and k entries), `w` and `s` the residual's, `basis` the
+  /// basic variable of each row, `eligible` the ratio test's rows, `support` a basis' z's.
+  struct stack_frame {
+    explicit stack_frame(Eigen::Index n)
+        : T(n, 2 * n + 2),
+          row(2 * n + 2),
+          lu(n, n),
+          num(n),
+          divisor(n),
+          col(n),
+          zt(n),
+          zr(n),
+          rhs(n),
+          w(n),
+          s(n),
+          basis(n),
+          eligible(n),
+          support(n) {}
+    tableau_t T;
+    row_t row;
+    bounded_matrix<MaxN> lu;
+    bounded_vector<MaxN> num, divisor, col, zt, zr, rhs, w, s;
+    index_vector basis, eligible, support;
+  };
+
+  /// The same arrays (dynamic `MaxN`) as maps onto the workspace's storage, each right after the
+  /// previous one (so that the storage of a size serves every smaller size): `reals(n)` doubles
+  /// and `indices(n)` indices, both increasing in n.
+  struct heap_frame {
+    using matrix_map = Eigen::Map<Eigen::MatrixXd>;
+    using vector_map = Eigen::Map<Eigen::VectorXd>;
+    using index_map = Eigen::Map<Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1>>;
+    static Eigen::Index reals(Eigen::Index n) { return (n + 1) * (2 * n + 2) + n * n + 8 * n; }
+    static Eigen::Index indices(Eigen::Index n) { return 3 * n; }
+    template <class M>
+    static auto* after(M& m) {
+      return m.data() + m.size();
     }
-    return lcp_residual(W, q, out).scaled;
+    heap_frame(double* d, Eigen::Index* i, Eigen::Index n)
+        : T(d, n, 2 * n + 2),
+          row(after(T), 2 * n + 2),
+          lu(after(row), n, n),
+          num(after(lu), n),
+          divisor(after(num), n),
+          col(after(divisor), n),
+          zt(after(col), n),
+          zr(after(zt), n),
+          rhs(after(zr), n),
+          w(after(rhs), n),
+          s(after(w), n),
+          basis(i, n),
+          eligible(after(basis), n),
+          support(after(eligible), n) {
+      eigen_assert(after(s) == d + reals(n) && after(support) == i + indices(n));
+    }
+    matrix_map T;
+    Eigen::Map<Eigen::RowVectorXd> row;
+    matrix_map lu;
+    vector_map num, divisor, col, zt, zr, rhs, w, s;
+    index_map basis, eligible, support;
+  };
+
+  /// The work arrays for a problem of size `n`; a dynamic `MaxN` grows its workspace to `n`
+  /// first when `n` exceeds its capacity (the only allocation of a solve).
+  auto frame(Eigen::Index n) const {
+    if constexpr (MaxN == dynamic) {
+      detail::lemke_workspace& ws = workspace_;
+      if (n > ws.capacity) {
+        ws.reals.resize(heap_frame::reals(n));
+        ws.indices.resize(heap_frame::indices(n));
+        ws.capacity = n;
+      }
+      return heap_frame(ws.reals.data(), ws.indices.data(), n);
+    } else {
+      return stack_frame(n);
+    }
   }
 
-  template <class MatW, class VecQ, class VecZ>
+  /// The scaled natural-map residual of `z` (lcp_residual), its work vectors in the frame.
+  template <class MatW, class VecQ, class VecZ, class Frame>
+  static double residual(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
+                         const Eigen::MatrixBase<VecZ>& z, Frame& f) {
+    return lcp_residual(W, q, z, f.w, f.s).scaled;
+  }
+
+  /// Solves `A x = b` in place (`A` overwritten by its LU factors, `b` by `x`) by Gaussian
+  /// elimination with partial pivoting, each row swap applied to `b` as it is made (no
+  /// permutation to store). Written here because Eigen::PartialPivLU allocates its permutation
+  /// on every compute for run-time sizes; it keeps that class's handling of singular matrices,
+  /// which decides whether a warm start's support is accepted: an exactly zero pivot column is
+  /// skipped, and back substitution leaves a component zero where its right-hand side is
+  /// exactly zero instead of dividing it by the diagonal, so that a consistent singular system
+  /// (e.g. duplicated contacts) gets a finite solution and an inconsistent one an infinite one.
+  /// Returns whether the solution is finite.
+  template <class MatA, class VecB>
+  static bool lu_solve_in_place(MatA& A, VecB& b) {
+    const Eigen::Index k = A.rows();
+    for (Eigen::Index j = 0; j < k; ++j) {
+      Eigen::Index p = 0;
+      const double biggest = A.col(j).tail(k - j).cwiseAbs().maxCoeff(&p);
+      if (!(biggest >= 0.0)) return false;  // NaN
+      if (biggest == 0.0) continue;         // the column below the diagonal is zero already
+      p += j;
+      if (p != j) {
+        A.row(j).swap(A.row(p));
+        std::swap(b(j), b(p));
+      }
+      const Eigen::Index m = k - j - 1;
+      A.col(j).tail(m) /= A(j, j);
+      A.bottomRightCorner(m, m).noalias() -= A.col(j).tail(m) * A.row(j).tail(m);
+      b.tail(m) -= A.col(j).tail(m) * b(j);
+    }
+    for (Eigen::Index i = k - 1; i >= 0; --i) {
+      if (b(i) == 0.0) continue;
+      b(i) /= A(i, i);
+      b.head(i) -= A.col(i).head(i) * b(i);
+    }
+    return b.allFinite();
+  }
+
+  /// Solves `W_SS z_S = −q_S` on the support `S = f.support(0..k−1)` (sorted indices),
+  /// `z_{S^c} = 0`, into `f.zr`; returns its scaled residual (infinite, with `f.zr` zero, when
+  /// the solve is not finite).
+  template <class MatW, class VecQ, class Frame>
+  static double support_solve(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
+                              Eigen::Index k, Frame& f) {
+    f.zr.setZero();
+    if (k > 0) {
+      auto Wss = f.lu.topLeftCorner(k, k);
+      auto rhs = f.rhs.head(k);
+      for (Eigen::Index a = 0; a < k; ++a) {
+        for (Eigen::Index b = 0; b < k; ++b) Wss(a, b) = W.coeff(f.support(a), f.support(b));
+        rhs(a) = -q.coeff(f.support(a));
+      }
+      if (!lu_solve_in_place(Wss, rhs)) return std::numeric_limits<double>::infinity();
+      for (Eigen::Index a = 0; a < k; ++a) f.zr(f.support(a)) = rhs(a);
+    }
+    return residual(W, q, f.zr, f);
+  }
+
+  template <class MatW, class VecQ, class VecZ, class Frame>
   bool try_warm_start(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
-                      Eigen::MatrixBase<VecZ>& z, lcp_report& rep) const {
+                      Eigen::MatrixBase<VecZ>& z, Frame& f, lcp_report& rep) const {
     const Eigen::Index n = q.size();
     if (!z.allFinite()) return false;
-    index_vector support(n);
     Eigen::Index k = 0;
     for (Eigen::Index i = 0; i < n; ++i)
-      if (z.coeff(i) > 0.0) support(k++) = i;
+      if (z.coeff(i) > 0.0) f.support(k++) = i;
     if (k == 0) return false;
-    support.conservativeResize(k);
-    bounded_vector<MaxN> guess;
-    const double r = support_solve(W, q, support, guess);
+    const double r = support_solve(W, q, k, f);
     if (!(r <= tolerance)) return false;
-    z.derived() = guess;
+    z.derived() = f.zr;
     rep.iterations = 0;
     rep.residual = r;
     rep.status = lcp_status::solved;
@@ -191,9 +337,9 @@ struct lemke_lcp {
   /// Lexicographic minimum ratio test over the `m` rows `rows(0..m−1)` (each with
   /// `divisor(i) > 0`): the minimiser of `(num(i), T(i, 0..n−1)) / divisor(i)`. `preferred` (a
   /// row or −1) wins any tie on the first component. Returns −1 when `m = 0`. `rows` is scratch.
-  static Eigen::Index lex_min_ratio(const tableau_t& T, const bounded_vector<MaxN>& num,
-                                    const bounded_vector<MaxN>& divisor, index_vector& rows,
-                                    Eigen::Index m, Eigen::Index preferred) {
+  template <class Tableau, class Vector, class Indices>
+  static Eigen::Index lex_min_ratio(const Tableau& T, const Vector& num, const Vector& divisor,
+                                    Indices& rows, Eigen::Index m, Eigen::Index preferred) {
     if (m == 0) return -1;
     constexpr double tie = 1e-12;
     double best = std::numeric_limits<double>::infinity();
@@ -231,8 +377,8 @@ struct lemke_lcp {
     return rows(0);
   }
 
-  static void pivot(tableau_t& T, Eigen::Index r, Eigen::Index e, bounded_vector<MaxN>& col,
-                    row_t& row) {
+  template <class Tableau, class Vector, class Row>
+  static void pivot(Tableau& T, Eigen::Index r, Eigen::Index e, Vector& col, Row& row) {
     row = T.row(r) / T(r, e);
     col = T.col(e);
     col(r) = 0.0;
@@ -242,12 +388,12 @@ struct lemke_lcp {
     T(r, e) = 1.0;
   }
 
-  template <class MatW, class VecQ, class VecZ>
+  template <class MatW, class VecQ, class VecZ, class Frame>
   void pivot_on_tableau(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
-                        Eigen::MatrixBase<VecZ>& z, lcp_report& rep) const {
+                        Eigen::MatrixBase<VecZ>& z, Frame& f, lcp_report& rep) const {
     const Eigen::Index n = q.size();
     const Eigen::Index z0 = 2 * n, rhs = 2 * n + 1;
-    tableau_t T(n, 2 * n + 2);
+    auto& T = f.T;
     T.leftCols(n).setIdentity();
     T.middleCols(n, n) = -W;
     if (covering.size() == n) {
@@ -259,10 +405,9 @@ struct lemke_lcp {
     const double scale = std::max(W.cwiseAbs().maxCoeff(), T.col(z0).cwiseAbs().maxCoeff());
     const int limit = pivot_limit(n);
 
-    index_vector basis(n), eligible(n);
+    auto &basis = f.basis, &eligible = f.eligible;
     for (Eigen::Index i = 0; i < n; ++i) basis(i) = i;  // w basic
-    bounded_vector<MaxN> num(n), divisor(n), col(n);
-    row_t row(2 * n + 2);
+    auto &num = f.num, &divisor = f.divisor;
 
     // First pivot: z₀ enters at the lexicographic minimum of (qᵢ, eᵢ)/dᵢ.
     num = T.col(rhs);
@@ -270,7 +415,7 @@ struct lemke_lcp {
     for (Eigen::Index i = 0; i < n; ++i) eligible(i) = i;
     Eigen::Index r = lex_min_ratio(T, num, divisor, eligible, n, -1);
     Eigen::Index leaving = basis(r);
-    pivot(T, r, z0, col, row);
+    pivot(T, r, z0, f.col, f.row);
     basis(r) = z0;
     int pivots = 1;
     Eigen::Index z0_row = r;
@@ -301,7 +446,7 @@ struct lemke_lcp {
         break;
       }
       leaving = basis(r);
-      pivot(T, r, entering, col, row);
+      pivot(T, r, entering, f.col, f.row);
       basis(r) = entering;
       ++pivots;
       if (leaving == z0) {
@@ -312,24 +457,22 @@ struct lemke_lcp {
     rep.iterations = pivots;
 
     // Extract z from the basis (the last basis on failure).
-    bounded_vector<MaxN> zt = bounded_vector<MaxN>::Zero(n);
-    index_vector support(n);
+    auto& zt = f.zt;
+    zt.setZero();
     Eigen::Index k = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
       if (basis(i) >= n && basis(i) < 2 * n) {
         zt(basis(i) - n) = T(i, rhs);
-        support(k++) = basis(i) - n;
+        f.support(k++) = basis(i) - n;
       }
     }
-    support.conservativeResize(k);
     if (!zt.allFinite()) zt.setZero();
-    double res = lcp_residual(W, q, zt).scaled;
+    double res = residual(W, q, zt, f);
     if (at_solution && refine && !(res == 0.0)) {
-      std::sort(support.data(), support.data() + k);
-      bounded_vector<MaxN> zr;
-      const double rr = support_solve(W, q, support, zr);
+      std::sort(f.support.data(), f.support.data() + k);
+      const double rr = support_solve(W, q, k, f);
       if (rr < res) {
-        zt = zr;
+        zt = f.zr;
         res = rr;
       }
     }
@@ -337,6 +480,10 @@ struct lemke_lcp {
     rep.residual = res;
     if (at_solution) rep.status = res <= tolerance ? lcp_status::solved : lcp_status::no_solution;
   }
+
+  /// Grow-only work storage (dynamic `MaxN` only): behind the `const` solve, hence `mutable`.
+  mutable std::conditional_t<MaxN == dynamic, detail::lemke_workspace, detail::lemke_no_workspace>
+      workspace_;
 };
 
 }  // namespace nsts

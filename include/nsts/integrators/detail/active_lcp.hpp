@@ -4,20 +4,41 @@
 /// Moreau–Jean step (velocity level) and its position projection.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <nsts/core/status.hpp>
 #include <nsts/core/types.hpp>
 #include <nsts/lcp/lcp_result.hpp>
+#include <type_traits>
+#include <vector>
 
 namespace nsts::detail {
+
+/// Work storage of solve_active_lcp: the active indices and the extracted sub-problem.
+/// - A compile-time bound on |A| (`MaxActive` fixed): bounded Eigen objects, on the stack
+///   where the workspace lives; nothing is allocated.
+/// - A run-time bound (`MaxActive = dynamic`): grow-only buffers, sized to the full contact
+///   count the first time they are needed; the sub-problem is a view of their top-left
+///   corner, and its z (which a backend resizes to |A|) is kept per active-set size (`z[k−1]`,
+///   allocated the first time k contacts are active). Once every size that occurs has
+///   occurred, a solve allocates nothing here.
+template <int MaxActive>
+struct active_lcp_workspace {
+  static constexpr bool grow_only = MaxActive == dynamic;
+  Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1, 0, MaxActive, 1> idx;
+  bounded_matrix<MaxActive> W;
+  bounded_vector<MaxActive> b;
+  std::conditional_t<grow_only, std::vector<Eigen::VectorXd>, bounded_vector<MaxActive>> z;
+};
 
 /// Solves `0 ≤ W_AA z_A + b_A ⊥ z_A ≥ 0` on the contacts with `active(α) != 0`, writes the full
 /// vector `z` (zero off A; on entry `z` holds the previous answer, used as a warm start), and
 /// counts the solve in `work`. Returns false when the backend did not solve the problem (z is
-/// then unspecified: callers discard it).
+/// then unspecified: callers discard it). `ws` holds the extraction (see active_lcp_workspace).
 /// @tparam MaxActive compile-time bound on |A| (no heap when fixed).
 template <int MaxActive, class Backend, class MatW, class VecB, class Mask, class VecZ>
 bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, const Mask& active,
-                      VecZ& z, work_counters& work, int& active_count) {
+                      VecZ& z, work_counters& work, int& active_count,
+                      active_lcp_workspace<MaxActive>& ws) {
   if constexpr (VecB::SizeAtCompileTime == 1) {
     // One contact: no index list, no extraction (the whole call inlines into a 1-DOF step).
     active_count = active(0) ? 1 : 0;
@@ -35,29 +56,53 @@ bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, cons
     return true;
   }
   const Eigen::Index m = b.size();
-  Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1, 0, MaxActive, 1> idx(m);
+  if (!ws.grow_only || ws.idx.size() < m) ws.idx.resize(m);
   Eigen::Index k = 0;
   for (Eigen::Index a = 0; a < m; ++a)
-    if (active(a)) idx(k++) = a;
+    if (active(a)) ws.idx(k++) = a;
   active_count = static_cast<int>(k);
   if (k == 0) {
     z.setZero();
     return true;
   }
-  bounded_matrix<MaxActive> Waa(k, k);
-  bounded_vector<MaxActive> baa(k), zaa(k);
-  for (Eigen::Index i = 0; i < k; ++i) {
-    baa(i) = b(idx(i));
-    zaa(i) = z(idx(i));
-    for (Eigen::Index j = 0; j < k; ++j) Waa(i, j) = W(idx(i), idx(j));
+  const auto& idx = ws.idx;
+  const auto solve = [&](auto& Waa, auto& baa, auto& zaa) {
+    for (Eigen::Index i = 0; i < k; ++i) {
+      baa(i) = b(idx(i));
+      zaa(i) = z(idx(i));
+      for (Eigen::Index j = 0; j < k; ++j) Waa(i, j) = W(idx(i), idx(j));
+    }
+    const lcp_report rep = backend.solve(Waa, baa, zaa);
+    ++work.lcp_solves;
+    work.lcp_iterations += rep.iterations;
+    if (!rep.ok()) return false;
+    z.setZero();
+    for (Eigen::Index i = 0; i < k; ++i) z(idx(i)) = zaa(i);
+    return true;
+  };
+  if constexpr (active_lcp_workspace<MaxActive>::grow_only) {
+    if (ws.W.rows() < k) ws.W.resize(m, m);
+    if (ws.b.size() < k) ws.b.resize(m);
+    if (static_cast<Eigen::Index>(ws.z.size()) < k) ws.z.resize(static_cast<std::size_t>(m));
+    Eigen::VectorXd& zaa = ws.z[static_cast<std::size_t>(k - 1)];
+    if (zaa.size() != k) zaa.resize(k);
+    auto Waa = ws.W.topLeftCorner(k, k);
+    auto baa = ws.b.head(k);
+    return solve(Waa, baa, zaa);
+  } else {
+    ws.W.resize(k, k);
+    ws.b.resize(k);
+    ws.z.resize(k);
+    return solve(ws.W, ws.b, ws.z);
   }
-  const lcp_report rep = backend.solve(Waa, baa, zaa);
-  ++work.lcp_solves;
-  work.lcp_iterations += rep.iterations;
-  if (!rep.ok()) return false;
-  z.setZero();
-  for (Eigen::Index i = 0; i < k; ++i) z(idx(i)) = zaa(i);
-  return true;
+}
+
+/// solve_active_lcp with a workspace of its own (run-time bounds allocate on every call).
+template <int MaxActive, class Backend, class MatW, class VecB, class Mask, class VecZ>
+bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, const Mask& active,
+                      VecZ& z, work_counters& work, int& active_count) {
+  active_lcp_workspace<MaxActive> ws;
+  return solve_active_lcp<MaxActive>(backend, W, b, active, z, work, active_count, ws);
 }
 
 }  // namespace nsts::detail
