@@ -186,7 +186,6 @@ class moreau_jean {
     return r;
   }
 
-
   // ---- LTI fast path ------------------------------------------------------------------------
   static constexpr bool lti_has_C = Model::is_lti && detail::force_has_damping<force_type>();
   static constexpr bool lti_has_K = Model::is_lti && detail::force_has_stiffness<force_type>();
