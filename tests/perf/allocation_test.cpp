@@ -255,14 +255,13 @@ TEST(NoAllocation, HalfExplicitRkMoreauFixedSizes) {
 // the second run meets no new size and must not allocate at all (every step, the first one
 // included, also under Eigen's guard). The first run's later allocations (one workspace per
 // LCP, its z per active-set size, Lemke's capacity growing to the largest one) are reported.
-// `reuses = false` for steppers without workspaces yet (the RK hybrids): counted, not asserted.
 struct dynamic_counts {
   allocation_count first, again;
 };
 
 template <class Make>
 dynamic_counts dynamic_run(Make make, const typename std::invoke_result_t<Make>::state_type& x0,
-                           double h, long steps, bool reuses = true) {
+                           double h, long steps) {
   dynamic_counts d;
   auto s = make();
   d.first = count_allocations(s, x0, h, steps, false);
@@ -272,10 +271,8 @@ dynamic_counts dynamic_run(Make make, const typename std::invoke_result_t<Make>:
   EXPECT_EQ(d.again.failure, "");
   EXPECT_EQ(d.again.steps, steps);
   const allocation_count guarded = count_allocations(s, x0, h, steps, true);
-  if (reuses) {
-    EXPECT_FALSE(guarded.eigen_guard_fired)
-        << "Eigen's no-malloc guard fired on the third run, step " << guarded.steps;
-  }
+  EXPECT_FALSE(guarded.eigen_guard_fired)
+      << "Eigen's no-malloc guard fired on the third run, step " << guarded.steps;
   auto fresh = make();
   const allocation_count g = count_allocations(fresh, x0, h, steps, true);
   EXPECT_TRUE(g.eigen_guard_fired) << "a fresh dynamic stepper stepped without Eigen heap";
@@ -321,15 +318,12 @@ TEST(Allocation, DynamicSizes) {
       dynamic_run([&] { return nsts::moreau_jean_projected<ball_t>(ball); }, ball0, 1e-3, 4000);
   report(e, "moreau_jean_projected, ball");
   const auto f = dynamic_run([&] { return nsts::rk_moreau<ball_t, nsts::radau_iia_5>(ball); },
-                             ball0, 1e-3, 4000, false);
+                             ball0, 1e-3, 4000);
   report(f, "rk_moreau radau5, ball");
-  const auto g =
-      dynamic_run([&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::heun>(ball); }, ball0,
-                  1e-3, 4000, false);
+  const auto g = dynamic_run(
+      [&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::heun>(ball); }, ball0, 1e-3, 4000);
   report(g, "half_explicit heun, ball");
-  // The RK hybrids still build their temporaries as fresh Eigen objects on every step.
-  for (const auto* r : {&f, &g}) EXPECT_GT(r->first.later_malloc, r->first.steps - 1);
-  for (const auto* r : {&a, &b, &c, &d, &e}) {
+  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g}) {
     EXPECT_GT(r->first.first_step_malloc, 0) << "the workspaces are sized on the first step";
     EXPECT_EQ(r->again.first_step_malloc + r->again.later_malloc, 0);
     EXPECT_EQ(r->again.first_step_new + r->again.later_new, 0);

@@ -22,7 +22,7 @@ namespace nsts {
 /// acceleration of the previous step, cached), then `q₁ = q + h Σ b_i V_i`,
 /// `v₁ = v + h Σ b_i V'_i`. Order p of the explicit tableau (explicit_euler 1, heun 2, kutta3 3,
 /// classical_rk4 4, dormand_prince_5 5). Events, windows, contact sets, tolerances, failure
-/// reporting and counters: as rk_moreau.
+/// reporting, counters and heap use: as rk_moreau.
 ///
 /// Known behaviour: with explicit Euler the position update `q₁ = q + hv` ignores the
 /// acceleration, so a ball that leaves the ground with a small speed cannot land again inside

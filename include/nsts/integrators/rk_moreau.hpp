@@ -63,6 +63,12 @@ namespace nsts {
 /// of closed contacts at the end of the step. The stepper remembers its closed set between
 /// steps (re-derived by the closing rule when the state passed in is not the one it returned).
 ///
+/// Heap: none with compile-time sizes. With run-time sizes the stepper keeps its work vectors
+/// and matrices and reuses them, so a step allocates only where it first meets a size (its
+/// first steps, its first event location and window, a new number of closed contacts), plus
+/// whatever the model's policies (user callables returning new vectors) and the LCP backend
+/// allocate themselves.
+///
 /// @tparam Model a mechanical_system. @tparam Tableau a tableau of tableaux.hpp (any tableau
 ///   works; the collocation methods radau_iia_3/5, lobatto_iiia_2/4/6 are the intended ones).
 /// @tparam Backend an LCP backend for the impact and acceleration-level LCPs (default from the

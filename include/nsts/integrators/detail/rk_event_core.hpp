@@ -1,7 +1,10 @@
 #pragma once
 /// @file
 /// Algorithm 1 of Acary (2012) — event capturing with critical windows — shared by rk_moreau
-/// (fully implicit stages) and half_explicit_rk_moreau (explicit stages).
+/// (fully implicit stages) and half_explicit_rk_moreau (explicit stages). The vectors of a step
+/// come from a work_storage: kept and reused with run-time sizes, so that a step allocates
+/// nothing once the sizes it meets (the closed set's among them) have occurred; locals with
+/// compile-time sizes.
 
 #include <algorithm>
 #include <cmath>
@@ -99,9 +102,22 @@ class rk_event_stepper {
     work_counters& w = r.work;
     const double t_end = x.t + h;
     const double wbase = p_.C * std::pow(h, order_ + 1);
-    state_type cur = x;
-    contact_mask I;
-    contact_vector lam, lam_scale;
+    auto&& cur = ws_.get(&workspace::cur);
+    auto&& I = ws_.get(&workspace::I);
+    auto&& lam = ws_.get(&workspace::lam);
+    auto&& lam_scale = ws_.get(&workspace::lam_scale);
+    auto&& impulse = ws_.get(&workspace::impulse);
+    auto&& g = ws_.get(&workspace::g);
+    auto&& U = ws_.get(&workspace::U);
+    auto&& level = ws_.get(&workspace::level);
+    auto&& lam_eps = ws_.get(&workspace::lam_eps);
+    auto&& E = ws_.get(&workspace::E);
+    auto&& xa = ws_.get(&workspace::xa);
+    auto&& xb = ws_.get(&workspace::xb);
+    auto&& P = ws_.get(&workspace::P);
+    auto&& phi = ws_.get(&workspace::phi);
+    auto&& forced = ws_.get(&workspace::forced);
+    cur = x;
     if (set_valid_ && cur.q.size() == last_q_.size() && cur.q == last_q_ && cur.v == last_v_ &&
         std::abs(cur.t - last_t_) <= 64.0 * eps * std::max(1.0, std::abs(cur.t))) {
       I = closed_;
@@ -111,30 +127,31 @@ class rk_event_stepper {
       r.status = ops_.classify(cur, width(wbase, cur.t), p_, I, lam, lam_scale, w);
       if (!r.ok()) return r;
     }
-    contact_vector impulse = contact_vector::Zero(ops_.contacts());
+    impulse.setZero(ops_.contacts());
     rk_window last = last_window_;
     int windows = 0;
     for (;;) {
       const double tau = t_end - cur.t;
       if (!(tau > 0.0)) break;
       const double wk = width(wbase, cur.t);
-      const index_list idx = ops_type::indices(I);
-      const contact_vector g = ops_.gap(cur.q);
-      const contact_vector U = ops_.local_velocity(cur.q, cur.v);
-      contact_vector level = g.cwiseMin(0.0);
-      const contact_vector lam_eps = (64.0 * eps) * lam_scale;
-      contact_mask E = (!I) && (g.array() <= 0.0) && (U.array() < 0.0);
-      state_type xa;
+      const Eigen::Index n_closed = I.count();
+      auto&& idx = sized_.get(&sized_workspace::idx, n_closed);
+      ops_type::indices(I, idx);
+      ops_.gap(cur.q, g);
+      ops_.local_velocity(cur.q, cur.v, U);
+      level = g.cwiseMin(0.0);
+      lam_eps = (64.0 * eps) * lam_scale;
+      E = (!I) && (g.array() <= 0.0) && (U.array() < 0.0);
       double t_b = 0.0;
       if (E.any()) {
         // An open contact on or below its level and approaching: the event is now.
         xa = cur;
         t_b = cur.t + std::min(wk, tau);
       } else {
-        rk_step_output<ops_type> out;
+        auto&& out = sized_.get(&sized_workspace::out, n_closed);
         r.status = integrate(cur, idx, I, tau, out, w);
         if (!r.ok()) return r;
-        const contact_vector phi = event_values(out, idx, level, lam_eps);
+        event_values(out, idx, level, lam_eps, phi);
         if (!(phi.array() < 0.0).any()) {
           cur.t = t_end;
           cur.q = out.q;
@@ -157,9 +174,8 @@ class rk_event_stepper {
       const double wmin = width(0.0, cur.t);
       if (t_end - t_b < wmin) t_b = t_end;
       if (!(t_b - xa.t > 0.0)) t_b = std::min(t_end, xa.t + wmin);
-      state_type xb;
-      contact_vector P;
-      r.status = window(xa, t_b, I || E, xb, P, w);
+      forced = I || E;
+      r.status = window(xa, t_b, forced, xb, P, w);
       if (!r.ok()) return r;
       impulse += P;
       last = rk_window{xa.t, t_b};
@@ -230,7 +246,25 @@ class rk_event_stepper {
     double t = 0.0;
     vec q, v;
     contact_mask key;
-    acceleration_type acc;
+    per_size<acceleration_type, ops_type::fixed_sizes> acc;  // for key's count of contacts
+  };
+
+  /// The objects of a step (step), of an event's location (locate, run_probe) and of a window
+  /// (window); nothing in them carries over from one step to the next.
+  struct workspace {
+    state_type cur, xa, xb;                  // the sub-step's start, a window's ends
+    contact_mask I, E, forced, active;       // closed set, events, a window's contacts
+    contact_vector lam, lam_scale, lam_eps;  // closed multipliers, their round-off
+    contact_vector impulse, P;               // the step's and a window's impulses
+    contact_vector g, U, level, phi;         // gaps, normal velocities, event values
+    contact_vector pred, Ua, U0, U1;         // a window's prediction, the location's U
+    probe lo, hi, prev, trial;               // the location's bracket and secant
+  };
+  /// Those sized by the closed set: its indices, the trial step and a location probe (their
+  /// end multipliers).
+  struct sized_workspace {
+    index_list idx;
+    rk_step_output<ops_type> out, probe_out;
   };
 
   void check_input(const state_type& x, double h) const {
@@ -246,27 +280,30 @@ class rk_event_stepper {
     return std::max(wbase, p_.window_min_factor * eps * std::max(1.0, std::abs(t)));
   }
 
-  // The acceleration at x on the closed set `key` (two-entry cache: a step's start and end).
-  step_status acceleration_at(const state_type& x, const index_list& idx, const contact_mask& key,
-                              const acceleration_type*& out, work_counters& w) {
+  // The acceleration at (t, q, v) on the closed set `key` (two-entry cache: a step's start and
+  // end).
+  step_status acceleration_at(double t, const vec& q, const vec& v, const index_list& idx,
+                              const contact_mask& key, const acceleration_type*& out,
+                              work_counters& w) {
     for (auto& e : cache_) {
-      if (e.valid && e.t == x.t && e.q == x.q && e.v == x.v && (e.key == key).all()) {
-        out = &e.acc;
+      if (e.valid && e.t == t && e.q == q && e.v == v && (e.key == key).all()) {
+        out = &e.acc(idx.size());
         return step_status::success;
       }
     }
     cache_entry& e = cache_[next_entry_];
     next_entry_ = 1 - next_entry_;
     e.valid = false;
-    if (!ops_.acceleration(x.t, x.q, x.v, idx, e.acc.a, e.acc.lambda, w)) {
+    acceleration_type& acc = e.acc(idx.size());
+    if (!ops_.acceleration(t, q, v, idx, acc.a, acc.lambda, w)) {
       return step_status::lcp_failed;
     }
     e.valid = true;
-    e.t = x.t;
-    e.q = x.q;
-    e.v = x.v;
+    e.t = t;
+    e.q = q;
+    e.v = v;
     e.key = key;
-    out = &e.acc;
+    out = &acc;
     return step_status::success;
   }
 
@@ -278,7 +315,7 @@ class rk_event_stepper {
     e.q = x.q;
     e.v = x.v;
     e.key = key;
-    e.acc = acc;
+    e.acc(key.count()) = acc;
   }
 
   // One RK step of length τ from x on the closed set; with closed contacts, the end
@@ -287,16 +324,15 @@ class rk_event_stepper {
                         double tau, rk_step_output<ops_type>& out, work_counters& w) {
     const acceleration_type* start = nullptr;
     if (needs_start_acceleration_) {
-      const step_status st = acceleration_at(x, idx, key, start, w);
+      const step_status st = acceleration_at(x.t, x.q, x.v, idx, key, start, w);
       if (st != step_status::success) return st;
     }
     ++w.rk_steps;
     const step_status st = integrate_stages(ops_, p_, x, idx, key, tau, start, out, w);
     if (st != step_status::success) return st;
     if (idx.size() > 0 && !out.has_end_acceleration) {
-      const state_type end{x.t + tau, out.q, out.v};
       const acceleration_type* acc = nullptr;
-      const step_status se = acceleration_at(end, idx, key, acc, w);
+      const step_status se = acceleration_at(x.t + tau, out.q, out.v, idx, key, acc, w);
       if (se != step_status::success) return se;
       out.end = *acc;
       out.has_end_acceleration = true;
@@ -309,26 +345,27 @@ class rk_event_stepper {
   // Event functions: g − level for open contacts (level = min(0, g at the sub-step's start),
   // so a contact that just bounced with a slightly negative gap starts at 0), λ + ε_λ for
   // closed ones. An event is a negative value.
-  contact_vector event_values(const rk_step_output<ops_type>& out, const index_list& idx,
-                              const contact_vector& level, const contact_vector& lam_eps) const {
-    contact_vector phi = ops_.gap(out.q) - level;
+  void event_values(const rk_step_output<ops_type>& out, const index_list& idx,
+                    const contact_vector& level, const contact_vector& lam_eps,
+                    contact_vector& phi) const {
+    ops_.gap(out.q, phi);
+    phi -= level;
     for (Eigen::Index k = 0; k < idx.size(); ++k) {
       phi(idx(k)) = out.end.lambda(k) + lam_eps(idx(k));
     }
-    return phi;
   }
 
   step_status run_probe(const state_type& x0, const index_list& idx, const contact_mask& key,
                         const contact_vector& level, const contact_vector& lam_eps, double tau,
                         probe& p, work_counters& w) {
-    rk_step_output<ops_type> out;
+    auto&& out = sized_.get(&sized_workspace::probe_out, idx.size());
     const step_status st = integrate(x0, idx, key, tau, out, w);
     ++w.event_location_steps;
     if (st != step_status::success) return st;
     p.tau = tau;
     p.q = out.q;
     p.v = out.v;
-    p.phi = event_values(out, idx, level, lam_eps);
+    event_values(out, idx, level, lam_eps, p.phi);
     p.triggered = (p.phi.array() < 0.0).any();
     return step_status::success;
   }
@@ -346,21 +383,27 @@ class rk_event_stepper {
                      const contact_vector& phi_end, double wk, state_type& xa, double& tau_lo,
                      double& tau_hi, contact_mask& E, work_counters& w) {
     const Eigen::Index m = ops_.contacts();
-    probe lo;
+    auto&& lo = ws_.get(&workspace::lo);
+    auto&& hi = ws_.get(&workspace::hi);
+    auto&& prev = ws_.get(&workspace::prev);
+    auto&& p = ws_.get(&workspace::trial);
+    auto&& U0 = ws_.get(&workspace::U0);
+    auto&& U1 = ws_.get(&workspace::U1);
     lo.tau = 0.0;
     lo.q = x0.q;
     lo.v = x0.v;
-    lo.phi = ops_.gap(x0.q) - level;
+    ops_.gap(x0.q, lo.phi);
+    lo.phi -= level;
     for (Eigen::Index k = 0; k < idx.size(); ++k) lo.phi(idx(k)) = lam0(idx(k)) + lam_eps(idx(k));
     lo.phi = lo.phi.cwiseMax(0.0);
-    probe hi;
+    lo.triggered = false;
     hi.tau = tau_hi;
     hi.q = trial.q;
     hi.v = trial.v;
     hi.phi = phi_end;
     hi.triggered = true;
-    const contact_vector U0 = ops_.local_velocity(x0.q, x0.v);
-    const contact_vector U1 = ops_.local_velocity(trial.q, trial.v);
+    ops_.local_velocity(x0.q, x0.v, U0);
+    ops_.local_velocity(trial.q, trial.v, U1);
     Eigen::Index tracked = -1;
     double r = std::numeric_limits<double>::infinity();
     for (Eigen::Index a = 0; a < m; ++a) {
@@ -372,7 +415,7 @@ class rk_event_stepper {
         tracked = a;
       }
     }
-    probe prev = hi;
+    prev = hi;
     bool trusted = false;
     double width_mark = hi.tau - lo.tau;
     int since_mark = 0;
@@ -394,7 +437,6 @@ class rk_event_stepper {
         x = std::clamp(r, lo.tau + mu, hi.tau - mu);
       }
       if (!(x > lo.tau && x < hi.tau)) x = lo.tau + 0.5 * span;
-      probe p;
       const step_status st = run_probe(x0, idx, key, level, lam_eps, x, p, w);
       if (st != step_status::success) return st;
       ++since_mark;
@@ -442,10 +484,15 @@ class rk_event_stepper {
   // The Moreau step across [xa.t, t_b]: θ = window_theta, active = the forced set ∪ the
   // contacts the γ = 1 prediction g + h̄U ≤ 0 activates.
   step_status window(const state_type& xa, double t_b, const contact_mask& forced, state_type& xb,
-                     contact_vector& P, work_counters& w) const {
+                     contact_vector& P, work_counters& w) {
     const double hbar = t_b - xa.t;
-    const contact_vector pred = ops_.gap(xa.q) + hbar * ops_.local_velocity(xa.q, xa.v);
-    const contact_mask active = forced || (pred.array() <= 0.0);
+    auto&& pred = ws_.get(&workspace::pred);
+    auto&& Ua = ws_.get(&workspace::Ua);
+    auto&& active = ws_.get(&workspace::active);
+    ops_.gap(xa.q, pred);
+    ops_.local_velocity(xa.q, xa.v, Ua);
+    pred += hbar * Ua;
+    active = forced || (pred.array() <= 0.0);
     ++w.critical_windows;
     const step_status st = ops_.moreau_window(xa, hbar, p_.window_theta, active, p_, xb, P, w);
     xb.t = t_b;
@@ -464,6 +511,8 @@ class rk_event_stepper {
   bool set_valid_ = false;
   cache_entry cache_[2];
   int next_entry_ = 0;
+  work_storage<workspace, ops_type::fixed_sizes> ws_;
+  sized_work_storage<sized_workspace, ops_type::fixed_sizes> sized_;
 };
 
 }  // namespace detail

@@ -4,17 +4,29 @@
 /// set of closed contacts (62) with the curvature term, the closing rule of SPEC §6 with the
 /// acceleration-level LCP (63), the projection onto the closed contacts' manifold, and the
 /// Moreau step across a critical window with a given set of active contacts.
+///
+/// The operations write their results into the caller's objects and take their intermediate
+/// vectors and matrices from a work_storage: kept and reused with run-time sizes (nothing is
+/// allocated once the sizes met have occurred), locals with compile-time sizes.
+///
+/// Run-time sizes: a plain dynamic Eigen object reallocates whenever its size changes, and many
+/// of the hybrids' objects are sized by the number k of closed contacts (multipliers, the stage
+/// system, its factorization), which changes at windows. Those are kept once per k (per_size,
+/// sized_work_storage): an object allocates the first time its k occurs, never again.
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <deque>
 #include <limits>
 #include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
 #include <nsts/core/types.hpp>
 #include <nsts/integrators/detail/active_lcp.hpp>
 #include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/integrators/moreau_jean.hpp>  // detail::has_offset
 #include <nsts/model/concepts.hpp>
 #include <type_traits>
 #include <utility>
@@ -27,6 +39,68 @@ template <int MaxRows, int MaxCols>
 constexpr int rk_storage() {
   return (MaxRows == 1 && MaxCols != 1) ? Eigen::RowMajor : Eigen::ColMajor;
 }
+
+/// Work storage of a stepper's computations. Run-time sizes (`Local` false): a kept `W` whose
+/// members get() returns, reused from call to call — a plain dynamic Eigen object assigned,
+/// resized, or multiplied into with `noalias()`, at the size it has does not reallocate.
+/// Compile-time sizes (`Local` true): nothing is kept and get() returns a fresh local, the
+/// temporary the computation would otherwise declare (on the stack, and in registers: a kept
+/// member written through a reference lives in memory, reloaded around every store that might
+/// alias it). Bind get()'s result with `auto&&`, once per computation, and pass it on to the
+/// functions that share it; a member must not be in use by two computations at once.
+template <class W, bool Local>
+class work_storage {
+ public:
+  template <class T>
+  decltype(auto) get(T W::*member) {
+    if constexpr (Local) {
+      return T{};
+    } else {
+      return (kept_.*member);
+    }
+  }
+
+ private:
+  std::conditional_t<Local, char, W> kept_{};
+};
+
+/// A T per number k of closed contacts (`Single` false: made the first time k occurs, kept; a
+/// deque, so that references to the others stay valid), or one T for every k (`Single` true:
+/// bounded objects, which never allocate).
+template <class T, bool Single>
+class per_size {
+ public:
+  T& operator()(Eigen::Index k) {
+    if constexpr (Single) {
+      return one_;
+    } else {
+      while (static_cast<Eigen::Index>(many_.size()) <= k) many_.emplace_back();
+      return many_[static_cast<std::size_t>(k)];
+    }
+  }
+
+ private:
+  std::conditional_t<Single, T, char> one_{};
+  std::conditional_t<Single, char, std::deque<T>> many_{};
+};
+
+/// work_storage for objects sized by the number k of closed contacts: get(member, k) returns the
+/// member of the W kept for k (run-time sizes), or a fresh local (compile-time sizes).
+template <class W, bool Local>
+class sized_work_storage {
+ public:
+  template <class T>
+  decltype(auto) get(T W::*member, Eigen::Index k) {
+    if constexpr (Local) {
+      return T{};
+    } else {
+      return (kept_(k).*member);
+    }
+  }
+
+ private:
+  std::conditional_t<Local, char, per_size<W, false>> kept_{};
+};
 
 template <class T, class = void>
 struct has_curvature : std::false_type {};
@@ -51,28 +125,74 @@ class rk_model_ops {
   using wsub = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, M, M>;
   using matrix_nn = matrix<N, N>;
   using matrix_nm = matrix<N, M>;
+  using matrix_mm = matrix<M, M>;
   using state_type = state<N>;
+  using inertia_type = typename Model::inertia_type;
   using force_type = typename Model::force_type;
   using constraints_type = typename Model::constraints_type;
   static constexpr bool constant_geometry =
-      Model::inertia_type::is_constant && constraints_type::is_linear;
+      inertia_type::is_constant && constraints_type::is_linear;
+  /// Both sizes known at compile time: work storage is then local (see work_storage).
+  static constexpr bool fixed_sizes = N != dynamic && M != dynamic;
   static constexpr double eps = std::numeric_limits<double>::epsilon();
 
   rk_model_ops(Model model, Backend backend)
-      : model_(std::move(model)), backend_(std::move(backend)) {}
+      : model_(std::move(model)), backend_(std::move(backend)) {
+    if constexpr (force_load_is_constant<force_type>()) load_ = model_.force().load(0.0);
+  }
 
   const Model& model() const noexcept { return model_; }
   Eigen::Index dofs() const noexcept { return model_.dofs(); }
   Eigen::Index contacts() const noexcept { return model_.contacts(); }
 
-  vec force(double t, const vec& q, const vec& v, work_counters& w) const {
+  /// `out = force(t, q, v)`, counted. A linear force `f(t) − C v − K q` (the contract of
+  /// `is_linear`, as in moreau_jean's LTI path) is assembled in `out`: its operator() returns a
+  /// new vector, and so does linear_force's load(t) (a constant load is read once, here kept in
+  /// `load_`). Other forces: their operator()'s result is moved in.
+  void force(double t, const vec& q, const vec& v, vec& out, work_counters& w) const {
     ++w.force_evaluations;
-    return model_.force()(t, q, v);
+    if constexpr (force_type::is_linear) {
+      if constexpr (force_load_is_constant<force_type>()) {
+        out = load_;
+      } else if constexpr (force_type::has_load) {
+        out = model_.force().load(t);
+      } else {
+        out.setZero(q.size());
+      }
+      if constexpr (force_has_damping<force_type>()) {
+        out.noalias() -= model_.force().damping() * v;
+      }
+      if constexpr (force_has_stiffness<force_type>()) {
+        out.noalias() -= model_.force().stiffness() * q;
+      }
+    } else {
+      out = model_.force()(t, q, v);
+    }
+  }
+  vec force(double t, const vec& q, const vec& v, work_counters& w) const {
+    vec out;
+    force(t, q, v, out, w);
+    return out;
+  }
+  /// `out = g(q)`; linear constraints (`g = Hᵀq + w`, with `offset()`) without the vector their
+  /// gap() returns. (detail::gap_into's arithmetic, written out here: GCC did not inline that
+  /// one, a call costing 5% of a step of a two-contact scene.)
+  template <class Out>
+  void gap(const vec& q, Out& out) const {
+    if constexpr (has_offset<constraints_type>::value) {
+      out.noalias() = model_.constraints().jacobian().transpose() * q;
+      out += model_.constraints().offset();
+    } else {
+      out = model_.constraints().gap(q);
+    }
   }
   cvec gap(const vec& q) const { return model_.constraints().gap(q); }
-  matrix_nm jacobian(const vec& q) const { return model_.constraints().jacobian(q); }
-  cvec local_velocity(const vec& q, const vec& v) const {
-    return model_.constraints().jacobian(q).transpose() * v;
+  /// `G(q)`: a reference for constraints that keep it (linear ones), else the policy's value.
+  decltype(auto) jacobian(const vec& q) const { return model_.constraints().jacobian(q); }
+  /// `out = G(q)ᵀ v`.
+  template <class Out>
+  void local_velocity(const vec& q, const vec& v, Out& out) const {
+    out.noalias() = jacobian(q).transpose() * v;
   }
 
   /// `(d/dt G)ᵀ v` per contact, i.e. `vᵀ ∇²g^α v`: zero for linear constraints, the policy's
@@ -95,25 +215,25 @@ class rk_model_ops {
     }
   }
 
-  static index_list indices(const mask& m) {
-    index_list idx(m.count());
+  /// `idx` = the indices of the set contacts of `m` (reallocates only when their count
+  /// changes, i.e. when a contact opens or closes).
+  static void indices(const mask& m, index_list& idx) {
+    idx.resize(m.count());
     Eigen::Index k = 0;
     for (Eigen::Index a = 0; a < m.size(); ++a)
       if (m(a)) idx(k++) = a;
+  }
+  static index_list indices(const mask& m) {
+    index_list idx;
+    indices(m, idx);
     return idx;
   }
 
-  static gsub columns(const matrix_nm& G, const index_list& idx) {
-    gsub Gi(G.rows(), idx.size());
-    for (Eigen::Index k = 0; k < idx.size(); ++k) Gi.col(k) = G.col(idx(k));
-    return Gi;
-  }
-
+  /// `out = x_I`.
   template <class V>
-  static lsub entries(const V& x, const index_list& idx) {
-    lsub r(idx.size());
-    for (Eigen::Index k = 0; k < idx.size(); ++k) r(k) = x(idx(k));
-    return r;
+  static void entries(const V& x, const index_list& idx, lsub& out) {
+    out.resize(idx.size());
+    for (Eigen::Index k = 0; k < idx.size(); ++k) out(k) = x(idx(k));
   }
 
   /// Index-1 acceleration on the closed contacts `idx` (62)–(64):
@@ -122,8 +242,10 @@ class rk_model_ops {
   /// column rank). Returns false when W is not positive definite.
   bool acceleration(double t, const vec& q, const vec& v, const index_list& idx, vec& a,
                     lsub& lambda, work_counters& w) const {
-    const vec F = force(t, q, v, w);
-    const vec MiF = model_.inertia().solve(q, F);
+    auto&& F = scratch_.get(&scratch::F);
+    auto&& MiF = scratch_.get(&scratch::MiF);
+    force(t, q, v, F, w);
+    MiF = model_.inertia().solve(q, F);
     lambda.resize(idx.size());
     if (idx.size() == 0) {
       a = MiF;
@@ -131,10 +253,18 @@ class rk_model_ops {
     }
     const closed_operator& op = closed(q, idx);
     if (!op.ok) return false;
-    lsub rhs = -entries(vec_t_G(q, MiF), idx);
-    if constexpr (!constraints_type::is_linear) rhs -= entries(curvature(q, v), idx);
+    auto&& GtMiF = scratch_.get(&scratch::c);
+    auto&& rhs = sized_.get(&sized_scratch::li, idx.size());
+    GtMiF.noalias() = jacobian(q).transpose() * MiF;
+    rhs.resize(idx.size());
+    for (Eigen::Index k = 0; k < idx.size(); ++k) rhs(k) = -GtMiF(idx(k));
+    if constexpr (!constraints_type::is_linear) {
+      const cvec c = curvature(q, v);
+      for (Eigen::Index k = 0; k < idx.size(); ++k) rhs(k) -= c(idx(k));
+    }
     lambda = op.llt.solve(rhs);
-    a = MiF + op.MiG * lambda;
+    a = MiF;
+    a.noalias() += op.MiG * lambda;
     return lambda.allFinite() && a.allFinite();
   }
 
@@ -147,14 +277,22 @@ class rk_model_ops {
     closed.setConstant(m, false);
     lambda.setZero(m);
     lambda_scale.setZero(m);
-    const cvec g = gap(x.q);
-    const matrix_nm G = jacobian(x.q);
-    const cvec U = G.transpose() * x.v;
-    const vec F = force(x.t, x.q, x.v, work);
-    const cvec a = G.transpose() * model_.inertia().solve(x.q, F) + curvature(x.q, x.v);
+    auto&& g = scratch_.get(&scratch::g);
+    auto&& U = scratch_.get(&scratch::U);
+    auto&& F = scratch_.get(&scratch::F);
+    auto&& MiF = scratch_.get(&scratch::MiF);
+    auto&& a = scratch_.get(&scratch::a);
+    gap(x.q, g);
+    const auto& G = jacobian(x.q);
+    U.noalias() = G.transpose() * x.v;
+    force(x.t, x.q, x.v, F, work);
+    MiF = model_.inertia().solve(x.q, F);
+    a.noalias() = G.transpose() * MiF;
+    if constexpr (!constraints_type::is_linear) a += curvature(x.q, x.v);
     const double floor_u = 64.0 * eps * std::max(1.0, x.v.template lpNorm<Eigen::Infinity>());
     const double floor_g = 64.0 * eps * std::max(1.0, x.q.template lpNorm<Eigen::Infinity>());
-    mask candidate(m);
+    auto&& candidate = scratch_.get(&scratch::candidate);
+    candidate.resize(m);
     for (Eigen::Index k = 0; k < m; ++k) {
       const double an = std::abs(a(k));
       const double eps_u = p.closing_velocity_factor * w * an + floor_u;
@@ -162,10 +300,15 @@ class rk_model_ops {
       candidate(k) = g(k) <= eps_g && std::abs(U(k)) <= eps_u;
     }
     if (!candidate.any()) return step_status::success;
-    const auto W = (G.transpose() * model_.inertia().solve(x.q, G)).eval();
-    cvec z = cvec::Zero(m);
+    auto&& MiG = scratch_.get(&scratch::MiG);
+    auto&& W = scratch_.get(&scratch::W);
+    auto&& z = scratch_.get(&scratch::z);
+    MiG = model_.inertia().solve(x.q, G);
+    W.noalias() = G.transpose() * MiG;
+    auto&& lcp = scratch_.get(&scratch::lcp);
+    z.setZero(m);
     int count = 0;
-    if (!solve_active_lcp<max_active>(backend_, W, a, candidate, z, work, count)) {
+    if (!solve_active_lcp<max_active>(backend_, W, a, candidate, z, work, count, lcp)) {
       return step_status::lcp_failed;
     }
     for (Eigen::Index k = 0; k < m; ++k) {
@@ -179,37 +322,49 @@ class rk_model_ops {
         lambda_scale(k) = scale;
       }
     }
-    return project(x.q, x.v, indices(closed), p);
+    auto&& idx = sized_.get(&sized_scratch::idx, closed.count());
+    indices(closed, idx);
+    return project(x.q, x.v, idx, p);
   }
 
   /// Projects (q, v) onto `g_I(q) = 0`, `G_Iᵀ v = 0` in the kinetic metric:
   /// `q ← q − M⁻¹G_I W⁻¹ g_I` (iterated for nonlinear g), then `v ← v − M⁻¹G_I W⁻¹ G_Iᵀ v`.
   step_status project(vec& q, vec& v, const index_list& idx, const rk_moreau_parameters& p) const {
     if (idx.size() == 0) return step_status::success;
+    auto&& c = scratch_.get(&scratch::c);  // g or Gᵀv, all contacts
+    auto&& ci = sized_.get(&sized_scratch::li, idx.size());
+    auto&& y = sized_.get(&sized_scratch::y, idx.size());
     if constexpr (constraints_type::is_linear) {
       const closed_operator& op = closed(q, idx);
       if (!op.ok) return step_status::projection_failed;
-      q -= op.MiG * op.llt.solve(entries(gap(q), idx));
+      gap(q, c);
+      entries(c, idx, ci);
+      y = op.llt.solve(ci);
+      q.noalias() -= op.MiG * y;
     } else {
       bool converged = false;
       for (int it = 0; it < p.projection_max_iterations; ++it) {
-        const lsub gi = entries(gap(q), idx);
+        gap(q, c);
+        entries(c, idx, ci);
         double gmax = 0.0;  // (a loop: GCC 12 misreads Eigen's reduction on bounded vectors)
-        for (Eigen::Index k = 0; k < gi.size(); ++k) gmax = std::max(gmax, std::abs(gi(k)));
+        for (Eigen::Index k = 0; k < ci.size(); ++k) gmax = std::max(gmax, std::abs(ci(k)));
         if (gmax <= p.projection_tolerance * std::max(1.0, q.template lpNorm<Eigen::Infinity>())) {
           converged = true;
           break;
         }
         const closed_operator& op = closed(q, idx);
         if (!op.ok) return step_status::projection_failed;
-        q -= op.MiG * op.llt.solve(gi);
+        y = op.llt.solve(ci);
+        q.noalias() -= op.MiG * y;
       }
       if (!converged) return step_status::projection_failed;
     }
     const closed_operator& op = closed(q, idx);
     if (!op.ok) return step_status::projection_failed;
-    const lsub Ui = entries(local_velocity(q, v), idx);
-    v -= op.MiG * op.llt.solve(Ui);
+    local_velocity(q, v, c);
+    entries(c, idx, ci);
+    y = op.llt.solve(ci);
+    v.noalias() -= op.MiG * y;
     return q.allFinite() && v.allFinite() ? step_status::success : step_status::non_finite;
   }
 
@@ -220,44 +375,66 @@ class rk_model_ops {
   step_status moreau_window(const state_type& xa, double hbar, double theta, const mask& active,
                             const rk_moreau_parameters& p, state_type& xb, cvec& P,
                             work_counters& work) const {
-    const cvec Ua = local_velocity(xa.q, xa.v);
+    auto&& Ua = scratch_.get(&scratch::U);
+    local_velocity(xa.q, xa.v, Ua);
     const auto& rho = model_.impact_law().restitution();
     const double tt = xa.t + theta * hbar;
     P.setZero(contacts());
-    vec v = xa.v;
+    auto&& v = scratch_.get(&scratch::v);
+    auto&& vt = scratch_.get(&scratch::vt);
+    auto&& qt = scratch_.get(&scratch::qt);
+    auto&& F = scratch_.get(&scratch::F);
+    auto&& dv = scratch_.get(&scratch::dv);
+    auto&& r = scratch_.get(&scratch::r);
+    auto&& v_free = scratch_.get(&scratch::v_free);
+    auto&& v_next = scratch_.get(&scratch::v_next);
+    auto&& Mq = scratch_.get(&scratch::Mq);
+    auto&& J = scratch_.get(&scratch::J);
+    auto&& lu = scratch_.get(&scratch::lu);
+    v = xa.v;
     for (int it = 1; it <= p.newton_max_iterations; ++it) {
       ++work.newton_iterations;
-      const vec vt = (1.0 - theta) * xa.v + theta * v;
-      const vec qt = xa.q + (hbar * theta) * vt;
-      const matrix_nn Mq = model_.inertia().mass(qt);
-      const vec F = force(tt, qt, vt, work);
-      matrix_nn J = Mq;
+      vt = (1.0 - theta) * xa.v + theta * v;
+      qt = xa.q + (hbar * theta) * vt;
+      mass(qt, Mq);
+      force(tt, qt, vt, F, work);
+      J = Mq;
       if constexpr (force_depends_on_state<force_type>()) {
-        matrix_nn Fq, Fv;
+        auto&& Fq = scratch_.get(&scratch::Fq);
+        auto&& Fv = scratch_.get(&scratch::Fv);
         force_jacobians(tt, qt, vt, Fq, Fv, work);
         J -= (hbar * theta) * Fv + (hbar * hbar * theta * theta) * Fq;
       }
-      const Eigen::PartialPivLU<matrix_nn> lu(J);
-      const vec v_free = v - lu.solve(vec(Mq * (v - xa.v) - hbar * F));
-      vec v_next = v_free;
+      lu.compute(J);
+      dv = v - xa.v;
+      r.noalias() = Mq * dv;
+      r -= hbar * F;
+      dv = lu.solve(r);
+      v_free = v - dv;
+      v_next = v_free;
       if (active.any()) {
-        const matrix_nm G = jacobian(qt);
-        const matrix_nm JiG = lu.solve(G);
-        const auto W = (G.transpose() * JiG).eval();
-        const cvec b = G.transpose() * v_free + rho.cwiseProduct(Ua);
+        const auto& G = jacobian(qt);
+        auto&& JiG = scratch_.get(&scratch::JiG);
+        auto&& W = scratch_.get(&scratch::W);
+        auto&& b = scratch_.get(&scratch::b);
+        JiG = lu.solve(G);
+        W.noalias() = G.transpose() * JiG;
+        b.noalias() = G.transpose() * v_free;
+        b += rho.cwiseProduct(Ua);
+        auto&& lcp = scratch_.get(&scratch::lcp);
         int count = 0;
-        if (!solve_active_lcp<max_active>(backend_, W, b, active, P, work, count)) {
+        if (!solve_active_lcp<max_active>(backend_, W, b, active, P, work, count, lcp)) {
           return step_status::lcp_failed;
         }
-        v_next += JiG * P;
+        v_next.noalias() += JiG * P;
       } else {
         P.setZero();
       }
-      const double dv = (v_next - v).template lpNorm<Eigen::Infinity>();
+      const double dv_max = (v_next - v).template lpNorm<Eigen::Infinity>();
       v = v_next;
-      if (!std::isfinite(dv)) return step_status::non_finite;
+      if (!std::isfinite(dv_max)) return step_status::non_finite;
       if (Model::is_lti ||
-          dv <= p.newton_tolerance * (1.0 + v.template lpNorm<Eigen::Infinity>())) {
+          dv_max <= p.newton_tolerance * (1.0 + v.template lpNorm<Eigen::Infinity>())) {
         xb.t = xa.t + hbar;
         xb.v = v;
         xb.q = xa.q + hbar * ((1.0 - theta) * xa.v + theta * v);
@@ -287,44 +464,84 @@ class rk_model_ops {
     }
   }
 
-  /// `M(q)`.
-  matrix_nn mass(const vec& q) const { return model_.inertia().mass(q); }
-  /// `G_I(q)`.
-  gsub closed_jacobian(const vec& q, const index_list& idx) const {
-    return columns(jacobian(q), idx);
+  /// `out = M(q)`; a diagonal inertia from its masses (its mass() returns a new matrix).
+  void mass(const vec& q, matrix_nn& out) const {
+    if constexpr (has_masses<inertia_type>::value) {
+      out = model_.inertia().masses().asDiagonal();
+    } else {
+      out = model_.inertia().mass(q);
+    }
+  }
+  /// `out = M(q) x`; a diagonal inertia by its masses.
+  template <class X, class Out>
+  void mass_times(const vec& q, const X& x, Out& out) const {
+    if constexpr (has_masses<inertia_type>::value) {
+      out = model_.inertia().masses().cwiseProduct(x);
+    } else {
+      out.noalias() = model_.inertia().mass(q) * x;
+    }
+  }
+  /// `out = G_I(q)`.
+  void closed_jacobian(const vec& q, const index_list& idx, gsub& out) const {
+    const auto& G = jacobian(q);
+    out.resize(G.rows(), idx.size());
+    for (Eigen::Index k = 0; k < idx.size(); ++k) out.col(k) = G.col(idx(k));
   }
 
  private:
   // M⁻¹G_I and the Cholesky factor of W = G_IᵀM⁻¹G_I; cached per closed set when M and G are
-  // constant, recomputed at each q otherwise.
+  // constant (the last set of each size with run-time sizes, see per_size), recomputed at each
+  // q otherwise (into the same storage: G_I and W are kept too).
   struct closed_operator {
-    gsub MiG;
+    gsub Gi, MiG;
+    wsub W;
     Eigen::LLT<wsub> llt;
     bool ok = false;
+    index_list idx;  // the closed set it is for
+    bool valid = false;
   };
 
-  // Gᵀ x for all contacts.
-  cvec vec_t_G(const vec& q, const vec& x) const { return jacobian(q).transpose() * x; }
-
   const closed_operator& closed(const vec& q, const index_list& idx) const {
+    closed_operator& op = cache_(idx.size());
     if constexpr (constant_geometry) {
-      if (cache_valid_ && cache_idx_.size() == idx.size() && cache_idx_ == idx) return cache_;
+      if (op.valid && op.idx.size() == idx.size() && op.idx == idx) return op;
     }
-    const gsub Gi = columns(jacobian(q), idx);
-    cache_.MiG = model_.inertia().solve(q, Gi);
-    const wsub W = Gi.transpose() * cache_.MiG;
-    cache_.llt.compute(W);
-    cache_.ok = cache_.llt.info() == Eigen::Success;
-    cache_idx_ = idx;
-    cache_valid_ = true;
-    return cache_;
+    closed_jacobian(q, idx, op.Gi);
+    op.MiG = model_.inertia().solve(q, op.Gi);
+    op.W.noalias() = op.Gi.transpose() * op.MiG;
+    op.llt.compute(op.W);
+    op.ok = op.llt.info() == Eigen::Success;
+    op.idx = idx;
+    op.valid = true;
+    return op;
   }
+
+  /// The intermediate results of the operations above (see work_storage); a member is used by
+  /// one operation at a time (classify calls project, which uses only `c` and sized ones).
+  struct scratch {
+    vec F, MiF;                            // force and M⁻¹ force
+    cvec g, U, a, z, b, c;                 // per contact: gap, Gᵀv, free acceleration, LCP
+    mask candidate;                        // classify's closing candidates
+    matrix_nm MiG, JiG;                    // M⁻¹G (classify), J⁻¹G (moreau_window)
+    matrix_mm W;                           // the Delassus matrix of an LCP
+    vec v, vt, qt, dv, r, v_free, v_next;  // moreau_window's Newton on v
+    matrix_nn Mq, J, Fq, Fv;               // its iteration matrix
+    Eigen::PartialPivLU<matrix_nn> lu;     // and its factorization (compute() reuses storage)
+    active_lcp_workspace<max_active> lcp;  // the LCPs' active-set extraction
+  };
+  /// Those sized by the closed set: its entries of a vector, W_I⁻¹ times them, its indices.
+  struct sized_scratch {
+    lsub li, y;
+    index_list idx;
+  };
 
   Model model_;
   Backend backend_;
-  mutable closed_operator cache_;
-  mutable index_list cache_idx_;
-  mutable bool cache_valid_ = false;
+  // The constant load of a linear force (see force()).
+  std::conditional_t<force_load_is_constant<force_type>(), vec, char> load_{};
+  mutable work_storage<scratch, fixed_sizes> scratch_;
+  mutable sized_work_storage<sized_scratch, fixed_sizes> sized_;
+  mutable per_size<closed_operator, fixed_sizes> cache_;
 };
 
 }  // namespace nsts::detail

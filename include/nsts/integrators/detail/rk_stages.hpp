@@ -3,6 +3,7 @@
 /// One RK step of the index-1 dynamics with a constant set of closed contacts (SPEC §6, (64)):
 /// the fully implicit stage solver (Newton on the stage accelerations and multipliers) and the
 /// half-explicit one (explicit stages, multipliers from the acceleration-level problem).
+/// Their vectors and matrices come from a work_storage (kept and reused with run-time sizes).
 
 #include <Eigen/LU>
 #include <array>
@@ -75,6 +76,8 @@ class rk_implicit_stages {
   using mask = typename ops_type::mask;
   using index_list = typename ops_type::index_list;
   using matrix_nn = typename ops_type::matrix_nn;
+  using gsub = typename ops_type::gsub;
+  using cvec = typename ops_type::cvec;
   using state_type = typename ops_type::state_type;
   static constexpr int s = Tableau::stages;
   static constexpr int N = ops_type::N;
@@ -104,8 +107,11 @@ class rk_implicit_stages {
       build_jacobian(ops, x, idx, key, tau, work);
       fresh = true;
     }
+    auto&& z = sized_.get(&sized_workspace::z, k);
+    auto&& R = sized_.get(&sized_workspace::R, k);
+    auto&& dz = sized_.get(&sized_workspace::dz, k);
     for (int attempt = 0; attempt < 2; ++attempt) {
-      zvec z = zvec::Zero(nz);
+      z.setZero(nz);
       if constexpr (!Model::is_lti) {
         if (start != nullptr) {
           for (int i = 0; i < s; ++i) {
@@ -118,9 +124,11 @@ class rk_implicit_stages {
       double prev = std::numeric_limits<double>::infinity();
       for (int it = 1; it <= p.newton_max_iterations; ++it) {
         ++work.newton_iterations;
-        const zvec R = residual(ops, x, idx, tau, z, work);
-        const zvec dz = lu_.solve(-R);
-        z += dz;
+        residual(ops, x, idx, tau, z, R, work);
+        // dz = J⁻¹R, z −= dz: the numbers of z += J⁻¹(−R) (the solve is odd in its right-hand
+        // side, rounding included) without a negated copy of R.
+        dz = lu_(k).solve(R);
+        z -= dz;
         if (!dz.allFinite()) break;
         if constexpr (Model::is_lti) {
           converged = true;
@@ -154,11 +162,15 @@ class rk_implicit_stages {
     const Eigen::Index n = x.q.size();
     const Eigen::Index k = idx.size();
     const Eigen::Index nz = s * (n + k);
-    const matrix_nn M0 = ops.mass(x.q);
-    matrix_nn Fq, Fv;
+    auto&& M0 = ws_.get(&workspace::M0);
+    auto&& Fq = ws_.get(&workspace::Fq);
+    auto&& Fv = ws_.get(&workspace::Fv);
+    auto&& G0 = sized_.get(&sized_workspace::G, k);
+    auto&& J = sized_.get(&sized_workspace::J, k);
+    ops.mass(x.q, M0);
     ops.force_jacobians(x.t, x.q, x.v, Fq, Fv, work);
-    const auto G0 = ops.closed_jacobian(x.q, idx);
-    jmat J = jmat::Zero(nz, nz);
+    ops.closed_jacobian(x.q, idx, G0);
+    J.setZero(nz, nz);
     for (int i = 0; i < s; ++i) {
       for (int j = 0; j < s; ++j) {
         auto blk = J.block(i * n, j * n, n, n);
@@ -171,40 +183,50 @@ class rk_implicit_stages {
         J.block(s * n + i * k, i * n, k, n) = G0.transpose();
       }
     }
-    lu_.compute(J);
+    lu_(k).compute(J);
     jac_valid_ = true;
     jac_tau_ = tau;
     jac_key_ = key;
   }
 
-  zvec residual(const ops_type& ops, const state_type& x, const index_list& idx, double tau,
-                const zvec& z, work_counters& work) const {
+  // R = the residual (R^K, R^λ) of the class comment at the unknowns z.
+  void residual(const ops_type& ops, const state_type& x, const index_list& idx, double tau,
+                const zvec& z, zvec& R, work_counters& work) {
     const Eigen::Index n = x.q.size();
     const Eigen::Index k = idx.size();
-    zvec R(s * (n + k));
+    auto&& Vi = ws_.get(&workspace::Vi);
+    auto&& Qi = ws_.get(&workspace::Qi);
+    auto&& Ki = ws_.get(&workspace::Ki);
+    auto&& Fi = ws_.get(&workspace::F);
+    auto&& RK = ws_.get(&workspace::RK);
+    auto&& Gi = sized_.get(&sized_workspace::G, k);
+    auto&& li = sized_.get(&sized_workspace::li, k);
+    auto&& Rl = sized_.get(&sized_workspace::Rl, k);
+    R.resize(s * (n + k));
     for (int i = 0; i < s; ++i) {
-      vec Vi = x.v;
-      vec Qi = x.q + (tau * Tableau::c[i]) * x.v;
+      Vi = x.v;
+      Qi = x.q + (tau * Tableau::c[i]) * x.v;
       for (int j = 0; j < s; ++j) {
         Vi += (tau * Tableau::A[i][j]) * z.segment(j * n, n);
         Qi += (tau * tau * A2[static_cast<std::size_t>(i * s + j)]) * z.segment(j * n, n);
       }
-      const vec Fi = ops.force(x.t + Tableau::c[i] * tau, Qi, Vi, work);
-      const vec Ki = z.segment(i * n, n);
-      vec RK = ops.mass(Qi) * Ki - Fi;
+      ops.force(x.t + Tableau::c[i] * tau, Qi, Vi, Fi, work);
+      Ki = z.segment(i * n, n);
+      ops.mass_times(Qi, Ki, RK);
+      RK -= Fi;
       if (k > 0) {
-        const auto Gi = ops.closed_jacobian(Qi, idx);
-        const lsub li = z.segment(s * n + i * k, k);
-        RK -= Gi * li;
-        lsub Rl = Gi.transpose() * Ki;
+        ops.closed_jacobian(Qi, idx, Gi);
+        li = z.segment(s * n + i * k, k);
+        RK.noalias() -= Gi * li;
+        Rl.noalias() = Gi.transpose() * Ki;
         if constexpr (!Model::constraints_type::is_linear) {
-          Rl += ops_type::entries(ops.curvature(Qi, Vi), idx);
+          const cvec c = ops.curvature(Qi, Vi);
+          for (Eigen::Index a = 0; a < k; ++a) Rl(a) += c(idx(a));
         }
         R.segment(s * n + i * k, k) = Rl;
       }
       R.segment(i * n, n) = RK;
     }
-    return R;
   }
 
   void finish(const state_type& x, const index_list& idx, double tau, const zvec& z,
@@ -224,10 +246,30 @@ class rk_implicit_stages {
     }
   }
 
-  Eigen::PartialPivLU<jmat> lu_;
+  /// A stage's state, acceleration, force and residual (fixed-size copies of z's and R's
+  /// segments: the stage arithmetic then stays fixed-size, inlined, for compile-time sizes), the
+  /// parts of the iteration matrix.
+  struct workspace {
+    vec Vi, Qi, Ki, F, RK;
+    matrix_nn M0, Fq, Fv;
+  };
+  /// Those sized by the closed set: the Newton unknowns, residual and update, the iteration
+  /// matrix, G_I, a stage's multipliers and their residual.
+  struct sized_workspace {
+    zvec z, R, dz;
+    jmat J;
+    gsub G;
+    lsub li, Rl;
+  };
+
+  // The factorization of the iteration matrix (per closed-set size with run-time sizes: it is
+  // still valid for (jac_tau_, jac_key_) only).
+  per_size<Eigen::PartialPivLU<jmat>, ops_type::fixed_sizes> lu_;
   bool jac_valid_ = false;
   double jac_tau_ = 0.0;
   mask jac_key_;
+  work_storage<workspace, ops_type::fixed_sizes> ws_;
+  sized_work_storage<sized_workspace, ops_type::fixed_sizes> sized_;
 };
 
 /// Half-explicit stages (explicit tableau): for i = 1 … s,
@@ -254,20 +296,21 @@ class rk_explicit_stages {
                         const index_list& idx, const mask& /*key*/, double tau,
                         const rk_acceleration<ops_type>* start, rk_step_output<ops_type>& out,
                         work_counters& work) {
-    std::array<vec, static_cast<std::size_t>(s)> K;
-    std::array<vec, static_cast<std::size_t>(s)> V;
-    lsub lambda;
+    auto&& K = ws_.get(&workspace::K);
+    auto&& V = ws_.get(&workspace::V);
+    auto&& lambda = sized_.get(&sized_workspace::lambda, idx.size());
+    auto&& Qi = ws_.get(&workspace::Qi);
     K[0] = start->a;
     lambda = start->lambda;
     V[0] = x.v;
     for (int i = 1; i < s; ++i) {
-      vec Vi = x.v;
-      vec Qi = x.q;
+      vec& Vi = V[static_cast<std::size_t>(i)];
+      Vi = x.v;
+      Qi = x.q;
       for (int j = 0; j < i; ++j) {
         Vi += (tau * Tableau::A[i][j]) * K[static_cast<std::size_t>(j)];
         Qi += (tau * Tableau::A[i][j]) * V[static_cast<std::size_t>(j)];
       }
-      V[static_cast<std::size_t>(i)] = Vi;
       if (!ops.acceleration(x.t + Tableau::c[i] * tau, Qi, Vi, idx, K[static_cast<std::size_t>(i)],
                             lambda, work)) {
         return step_status::lcp_failed;
@@ -286,6 +329,19 @@ class rk_explicit_stages {
     }
     return out.q.allFinite() && out.v.allFinite() ? step_status::success : step_status::non_finite;
   }
+
+ private:
+  /// The stage accelerations K_i and velocities V_i, a stage's position; its multipliers.
+  struct workspace {
+    std::array<vec, static_cast<std::size_t>(s)> K, V;
+    vec Qi;
+  };
+  struct sized_workspace {
+    lsub lambda;
+  };
+
+  work_storage<workspace, ops_type::fixed_sizes> ws_;
+  sized_work_storage<sized_workspace, ops_type::fixed_sizes> sized_;
 };
 
 }  // namespace nsts::detail
