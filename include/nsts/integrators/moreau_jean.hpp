@@ -31,23 +31,6 @@ void commit(V& dst, V& src) {
   dst = src;
 }
 
-template <class C, class = void>
-struct has_offset : std::false_type {};
-template <class C>
-struct has_offset<C, std::void_t<decltype(std::declval<const C&>().offset())>> : std::true_type {};
-
-/// out = g(q) for constraints `c`; linear ones (g = Hᵀq + w, with `offset()`) without the
-/// vector `gap` returns (no temporary for run-time sizes).
-template <class C, class VecQ, class VecG>
-void gap_into(const C& c, const VecQ& q, VecG& out) {
-  if constexpr (has_offset<C>::value) {
-    out.noalias() = c.jacobian().transpose() * q;
-    out += c.offset();
-  } else {
-    out = c.gap(q);
-  }
-}
-
 }  // namespace detail
 
 /// Parameters of the Moreau–Jean scheme. Defaults θ = γ = 1/2 (the activation rule of

@@ -4,6 +4,7 @@
 /// checks whose `static_assert` messages name the missing expression. The concepts themselves
 /// are documented in model/README.md.
 
+#include <Eigen/Core>
 #include <type_traits>
 #include <utility>
 
@@ -193,5 +194,24 @@ template <class T, class = void>
 struct has_masses : std::false_type {};
 template <class T>
 struct has_masses<T, std::void_t<decltype(std::declval<const T&>().masses())>> : std::true_type {};
+
+template <class C, class = void>
+struct has_offset : std::false_type {};
+template <class C>
+struct has_offset<C, std::void_t<decltype(std::declval<const C&>().offset())>> : std::true_type {};
+
+/// out = g(q) for constraints `c`; linear ones (g = Hᵀq + w, with `offset()`) without the
+/// vector `gap` returns (no temporary for run-time sizes).
+/// Always inlined: a call costs about 5 % of an RK step of a two-contact scene (GCC 12 does not
+/// inline it on its own there).
+template <class C, class VecQ, class VecG>
+EIGEN_ALWAYS_INLINE void gap_into(const C& c, const VecQ& q, VecG& out) {
+  if constexpr (has_offset<C>::value) {
+    out.noalias() = c.jacobian().transpose() * q;
+    out += c.offset();
+  } else {
+    out = c.gap(q);
+  }
+}
 
 }  // namespace nsts::detail

@@ -101,7 +101,7 @@ class rk_event_stepper {
     step_result r;
     work_counters& w = r.work;
     const double t_end = x.t + h;
-    const double wbase = p_.C * std::pow(h, order_ + 1);
+    const double wbase = window_base(h);
     auto&& cur = ws_.get(&workspace::cur);
     auto&& I = ws_.get(&workspace::I);
     auto&& lam = ws_.get(&workspace::lam);
@@ -274,6 +274,16 @@ class rk_event_stepper {
     require_finite("q", x.q);
     require_finite("v", x.v);
     require(std::isfinite(x.t), "t", x.t, "must be finite");
+  }
+
+  // C h^(p+1), the window width's h-dependent part: a pow per step was a fifth of a 1-DOF RK
+  // step, so it is kept for the last h.
+  double window_base(double h) {
+    if (!(h == wbase_h_)) {
+      wbase_ = p_.C * std::pow(h, order_ + 1);
+      wbase_h_ = h;
+    }
+    return wbase_;
   }
 
   double width(double wbase, double t) const {
@@ -511,6 +521,7 @@ class rk_event_stepper {
   bool set_valid_ = false;
   cache_entry cache_[2];
   int next_entry_ = 0;
+  double wbase_h_ = std::numeric_limits<double>::quiet_NaN(), wbase_ = 0.0;
   work_storage<workspace, ops_type::fixed_sizes> ws_;
   sized_work_storage<sized_workspace, ops_type::fixed_sizes> sized_;
 };

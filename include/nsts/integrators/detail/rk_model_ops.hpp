@@ -26,7 +26,6 @@
 #include <nsts/core/types.hpp>
 #include <nsts/integrators/detail/active_lcp.hpp>
 #include <nsts/integrators/detail/rk_parameters.hpp>
-#include <nsts/integrators/moreau_jean.hpp>  // detail::has_offset
 #include <nsts/model/concepts.hpp>
 #include <type_traits>
 #include <utility>
@@ -174,17 +173,10 @@ class rk_model_ops {
     force(t, q, v, out, w);
     return out;
   }
-  /// `out = g(q)`; linear constraints (`g = Hᵀq + w`, with `offset()`) without the vector their
-  /// gap() returns. (detail::gap_into's arithmetic, written out here: GCC did not inline that
-  /// one, a call costing 5% of a step of a two-contact scene.)
+  /// `out = g(q)` (see gap_into).
   template <class Out>
   void gap(const vec& q, Out& out) const {
-    if constexpr (has_offset<constraints_type>::value) {
-      out.noalias() = model_.constraints().jacobian().transpose() * q;
-      out += model_.constraints().offset();
-    } else {
-      out = model_.constraints().gap(q);
-    }
+    gap_into(model_.constraints(), q, out);
   }
   cvec gap(const vec& q) const { return model_.constraints().gap(q); }
   /// `G(q)`: a reference for constraints that keep it (linear ones), else the policy's value.
