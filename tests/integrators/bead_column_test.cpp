@@ -17,6 +17,8 @@
 #include <nsts/nsts.hpp>
 #include <nsts/scenes/bead_column.hpp>
 
+#include "nsts_test_support.hpp"
+
 namespace {
 
 using nsts::dynamic;
@@ -106,6 +108,23 @@ TEST(BeadColumn, GapsBoundedAndComesToRestWithTheWeightOnEveryContact) {
     // A few factorizations per solve, with the previous impulses as warm start.
     EXPECT_LE(static_cast<double>(s.lcp_iterations) / static_cast<double>(s.lcp_solves), 5.0);
   }
+}
+
+// The sparse path's step tests q and v for finiteness through its result (the block pivoting
+// backend sees a non-finite b first and reports bad input): each still throws naming the
+// coefficient, at rest (every contact in the LCP) and in the fall, and changes nothing.
+TEST(BeadColumn, NonFiniteStateThrowsNamingItAndChangesNothing) {
+  nsts::scenes::bead_column_parameters p;
+  p.beads = 5;
+  const double h = 1e-3;
+  nsts::moreau_jean<bead_model> st(nsts::scenes::make_bead_column(p));
+  auto x = nsts::scenes::bead_column_initial_state(p);
+  const auto falling = x;
+  run(st, p, x, 3.0, h);
+  ASSERT_LE(x.v.cwiseAbs().maxCoeff(), 1e-12);  // at rest: every contact active
+  ASSERT_GT(st.impulse().minCoeff(), 0.0);
+  nsts_test::expect_non_finite_state_rejected(st, st, x, h);
+  nsts_test::expect_non_finite_state_rejected(st, st, falling, h);
 }
 
 // The same column with a dense Jacobian, dense Delassus matrix and Lemke's method: the sparse

@@ -181,6 +181,11 @@ TEST(MoreauJean, RejectsBadParametersNamingThem) {
   expect_invalid([&] { mj.step(x, -1e-3); }, "h = -0.001");
   state<1> bad{0.0, vector<1>(std::nan("")), vector<1>(0.0)};
   expect_invalid([&] { mj.step(bad, 0.1); }, "q[0]");
+  // In contact (the scalar LCP sees a bad value first), after a step: q and v, NaN and ±∞.
+  const state<1> c{0.0, vector<1>(0.0), vector<1>(-1.0)};
+  state<1> y = c;
+  ASSERT_EQ(mj.step(y, 0.1).active_contacts, 1);
+  nsts_test::expect_non_finite_state_rejected(mj, mj, c, 0.1);
   expect_invalid([&] { nsts::integrate_const(mj, x, -1.0, 0.1); }, "T = -1");
   expect_invalid([&] { oscillator(1, 0, 1, 0, 1.5); }, "rho");
   expect_invalid([&] { nsts::constant_inertia<1>(-1.0); }, "m = -1");

@@ -6,6 +6,8 @@
 
 #include <nsts/nsts.hpp>
 
+#include "nsts_test_support.hpp"
+
 namespace {
 
 using nsts::dynamic;
@@ -59,6 +61,39 @@ TEST(Sizes, FixedAndDynamicChainAgree) {
     }
     EXPECT_LT(d, 1e-12) << "theta " << theta;
   }
+}
+
+// The LTI step tests q and v for finiteness through its result (moreau_jean::step): every
+// non-finite coefficient must still throw naming it, in flight and in contact (the LCP then
+// sees it first), with fixed and run-time sizes, and leave the stepper as it was.
+template <int N, int M>
+void check_non_finite_state_rejected() {
+  const double h = 1.0 / 128;
+  nsts::moreau_jean<decltype(chain_model<N, M>())> mj(chain_model<N, M>(), {0.5, 0.5});
+  nsts::state<N> flight, contact;
+  flight.q.resize(3);
+  flight.v.resize(3);
+  flight.q << 0.5, 0.8, 1.2;
+  flight.v << 0.0, -1.0, 0.5;
+  contact.q.resize(3);
+  contact.v.resize(3);
+  contact.q << 0.0, 0.2, 1.2;  // both contacts closed and approaching: both in the LCP
+  contact.v << -1.0, -1.5, 0.0;
+  nsts::state<N> y = contact;
+  const auto r = mj.step(y, h);  // the per-h operators and nonzero impulses exist
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r.active_contacts, 2);
+  ASSERT_GT(mj.impulse().minCoeff(), 0.0);
+  nsts_test::expect_non_finite_state_rejected(mj, mj, contact, h);
+  nsts_test::expect_non_finite_state_rejected(mj, mj, flight, h);
+  // h is still checked after a step with a valid one
+  nsts_test::expect_invalid([&] { mj.step(y, 0.0); }, "h = 0");
+  nsts_test::expect_invalid([&] { mj.step(y, -h); }, "h = -0.0078125");
+}
+
+TEST(Sizes, NonFiniteStateThrowsNamingItAndChangesNothing) {
+  check_non_finite_state_rejected<3, 2>();
+  check_non_finite_state_rejected<dynamic, dynamic>();
 }
 
 TEST(Sizes, FixedAndDynamicBallAgreeOnTheNewtonPath) {

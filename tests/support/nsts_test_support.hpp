@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <cstring>
+#include <limits>
 #include <nsts/core/errors.hpp>
 #include <string>
 #include <vector>
@@ -31,6 +33,49 @@ template <class F>
 template <class F>
 void expect_invalid(F&& f, const std::string& needle) {
   EXPECT_TRUE(throws_naming(f, needle));
+}
+
+/// Whether two states hold the same bits (t, and q and v coefficient by coefficient: NaN
+/// included).
+template <class State>
+bool same_bits(const State& a, const State& b) {
+  const auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() &&
+           std::memcmp(x.data(), y.data(), sizeof(double) * static_cast<std::size_t>(x.size())) ==
+               0;
+  };
+  return std::memcmp(&a.t, &b.t, sizeof(double)) == 0 && same(a.q, b.q) && same(a.v, b.v);
+}
+
+/// A step from `good` with one coefficient of q or v made non-finite (NaN, +∞, −∞ in each entry
+/// in turn) throws nsts::invalid_argument naming it ("q[i]", "v[i]") and changes neither the
+/// state passed nor the stepper: the step from `good` that follows gives, bit for bit, the
+/// state, status and impulses of `reference`, a copy of the stepper taken before (it never
+/// saw the bad input).
+template <class Stepper, class State>
+void expect_non_finite_state_rejected(Stepper& stepper, Stepper reference, const State& good,
+                                      double h) {
+  const double bad_values[] = {std::numeric_limits<double>::quiet_NaN(),
+                               std::numeric_limits<double>::infinity(),
+                               -std::numeric_limits<double>::infinity()};
+  for (int which = 0; which < 2; ++which) {
+    for (long i = 0; i < static_cast<long>(good.q.size()); ++i) {
+      for (const double b : bad_values) {
+        State bad = good;
+        (which == 0 ? bad.q : bad.v)(i) = b;
+        const State before = bad;
+        const std::string name = std::string(which == 0 ? "q[" : "v[") + std::to_string(i) + "]";
+        EXPECT_TRUE(throws_naming([&] { stepper.step(bad, h); }, name)) << "value " << b;
+        EXPECT_TRUE(same_bits(bad, before)) << name << " = " << b;
+      }
+    }
+  }
+  State a = good, r = good;
+  const auto ra = stepper.step(a, h);
+  const auto rr = reference.step(r, h);
+  EXPECT_EQ(ra.status, rr.status);
+  EXPECT_TRUE(same_bits(a, r));
+  EXPECT_TRUE(stepper.impulse() == reference.impulse());
 }
 
 /// `n + 1` equispaced times on [0, T], computed by multiplication (no drift).

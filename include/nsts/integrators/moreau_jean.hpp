@@ -109,9 +109,15 @@ class moreau_jean {
 
   /// Advances `x` by one step of size `h` (x.t += h on success; x untouched on failure). With
   /// run-time sizes the new q and v are swapped in from the stepper's workspace: `x.q.data()`
-  /// and `x.v.data()` change from one step to the next (sizes do not).
+  /// and `x.v.data()` change from one step to the next (sizes do not). A non-finite q or v
+  /// throws as documented; for an LTI model it is detected through the step's result, so the
+  /// LCP backend may see it first (a step then costs no finiteness test of its input).
   step_result step(state_type& x, double h) {
-    check_step_input(x, h);
+    if constexpr (Model::is_lti) {
+      check_step_size(x, h);  // q and v: checked through the result (see step_with)
+    } else {
+      check_step_input(x, h);
+    }
     // The step's work vectors: locals for compile-time sizes (registers, no heap), the member
     // workspace for run-time sizes (sized on the first step: they allocate then, not on every
     // step).
@@ -124,13 +130,18 @@ class moreau_jean {
   }
 
  private:
-  void check_step_input(const state_type& x, double h) const {
-    detail::require_positive("h", h);
+  // h, t and the sizes. (An h equal to the one the LTI operators were computed for passed
+  // this check then: cached_h_ starts as NaN and is only ever set to a checked h.)
+  void check_step_size(const state_type& x, double h) const {
+    if (!(h == cached_h_)) detail::require_positive("h", h);
     detail::require_size("q", x.q.size(), model_.dofs());
     detail::require_size("v", x.v.size(), model_.dofs());
+    detail::require(std::isfinite(x.t), "t", x.t, "must be finite");
+  }
+  void check_step_input(const state_type& x, double h) const {
+    check_step_size(x, h);
     detail::require_finite("q", x.q);
     detail::require_finite("v", x.v);
-    detail::require(std::isfinite(x.t), "t", x.t, "must be finite");
   }
 
   using force_type = typename Model::force_type;
@@ -142,7 +153,10 @@ class moreau_jean {
     state_type next;
     contact_vector P, Uk, gbar, b;
     vector_type v_free;
-    detail::active_lcp_workspace<max_active> lcp;  // the active-set extraction
+    // The active-set extraction, kept for run-time sizes only: with compile-time sizes it is a
+    // local of the LCP call (a 1-contact step never touches it; kept here it would be
+    // constructed on every step).
+    std::conditional_t<fixed_sizes, char, detail::active_lcp_workspace<max_active>> lcp{};
   };
 
   // The step proper: writes the trial state into w.next and w.P (every coefficient, on every
@@ -157,8 +171,13 @@ class moreau_jean {
     } else {
       step_nonlinear(x, h, w, r);
     }
-    if (r.ok() && !(w.next.q.allFinite() && w.next.v.allFinite())) {
-      r.status = step_status::non_finite;
+    if (!r.ok() || !(w.next.q.allFinite() && w.next.v.allFinite())) {
+      // The LTI step checks x.q and x.v here, off the hot path: a non-finite coefficient of
+      // either makes q_{k+1} non-finite (it is q_k + h((1−θ)v_k + θv_{k+1}), and v_{k+1}
+      // holds v_k, or B v_k with every entry touched, 0·∞ being NaN) or makes the LCP fail.
+      // The input is therefore reported as before, by the exception, and x is untouched.
+      if constexpr (Model::is_lti) check_step_input(x, h);
+      if (r.ok()) r.status = step_status::non_finite;
     }
     if (r.ok()) {
       x.t = w.next.t;
@@ -270,7 +289,7 @@ class moreau_jean {
     gbar += (h * p_.gamma) * Uk;
     b.noalias() = H.transpose() * v_free;
     b += rho.cwiseProduct(Uk);
-    if (!solve_lcp(W_, b, (gbar.array() <= 0.0), P, w.lcp, r)) {
+    if (!solve_lcp(W_, b, (gbar.array() <= 0.0), P, w, r)) {
       r.status = step_status::lcp_failed;
       return;
     }
@@ -283,9 +302,9 @@ class moreau_jean {
   // sparse W with the backend's solve_active (no extraction, O(nnz) per sweep).
   template <class MatW, class Mask>
   bool solve_lcp(const MatW& W, const contact_vector& b, const Mask& active, contact_vector& P,
-                 detail::active_lcp_workspace<max_active>& ws, step_result& r) const {
+                 workspace& w, step_result& r) const {
     if constexpr (sparse) {
-      static_cast<void>(ws);  // no extraction: the backend works in place
+      static_cast<void>(w);  // no extraction: the backend works in place
       r.active_contacts = static_cast<int>(active.count());
       if (r.active_contacts == 0) {
         P.setZero();
@@ -295,9 +314,12 @@ class moreau_jean {
       ++r.work.lcp_solves;
       r.work.lcp_iterations += rep.iterations;
       return rep.ok();
+    } else if constexpr (fixed_sizes) {
+      return detail::solve_active_lcp<max_active>(backend_, W, b, active, P, r.work,
+                                                  r.active_contacts);
     } else {
       return detail::solve_active_lcp<max_active>(backend_, W, b, active, P, r.work,
-                                                  r.active_contacts, ws);
+                                                  r.active_contacts, w.lcp);
     }
   }
 
@@ -337,8 +359,7 @@ class moreau_jean {
         const auto JinvG = lu.solve(G).eval();
         const auto W = (G.transpose() * JinvG).eval();
         const contact_vector b = G.transpose() * v_free + rho.cwiseProduct(Uk);
-        if (!detail::solve_active_lcp<max_active>(backend_, W, b, active, P, r.work,
-                                                  r.active_contacts, w.lcp)) {
+        if (!solve_lcp(W, b, active, P, w, r)) {
           r.status = step_status::lcp_failed;
           return;
         }
