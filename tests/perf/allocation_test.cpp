@@ -323,7 +323,17 @@ TEST(Allocation, DynamicSizes) {
   const auto g = dynamic_run(
       [&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::heun>(ball); }, ball0, 1e-3, 4000);
   report(g, "half_explicit heun, ball");
-  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g}) {
+  const auto i = dynamic_run([&] { return nsts::rk_moreau<ball_t, nsts::radau_iia_3>(ball); },
+                             ball0, 1e-3, 4000);
+  report(i, "rk_moreau radau3, ball");
+  const auto j = dynamic_run([&] { return nsts::rk_moreau<ball_t, nsts::lobatto_iiia_4>(ball); },
+                             ball0, 1e-3, 4000);
+  report(j, "rk_moreau lobatto4, ball");
+  const auto k = dynamic_run(
+      [&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::classical_rk4>(ball); }, ball0,
+      1e-3, 4000);
+  report(k, "half_explicit rk4, ball");
+  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g, &i, &j, &k}) {
     EXPECT_GT(r->first.first_step_malloc, 0) << "the workspaces are sized on the first step";
     EXPECT_EQ(r->again.first_step_malloc + r->again.later_malloc, 0);
     EXPECT_EQ(r->again.first_step_new + r->again.later_new, 0);
