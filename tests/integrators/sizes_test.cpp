@@ -124,4 +124,48 @@ TEST(Sizes, FixedAndDynamicBallAgreeOnTheNewtonPath) {
   }
 }
 
+// Three unit masses over their own walls (W = I), released from 1, 0.7, 0.4: bounces, then
+// rest, with impacts of one ball while another rests. RK–Moreau's critical steps then meet
+// LCPs such as W = I, q = (−1.5, −2.3e-13) (the resting ball's round-off), which Lemke (the
+// run-time-size default) once ended one pivot early and reported unsolved, at t = 2 of 4.
+template <int N>
+auto three_balls() {
+  return nsts::make_system(
+      nsts::constant_inertia<N>(nsts::matrix<N, N>::Identity(3, 3)),
+      nsts::constant_force<N>(nsts::vector<N>::Constant(3, -2.0)),
+      nsts::linear_constraints<N, N>(nsts::matrix<N, N>::Identity(3, 3), nsts::vector<N>::Zero(3)),
+      nsts::newton_impact_law<N>(nsts::vector<N>::Constant(3, 0.5)));
+}
+
+template <class Tableau>
+void expect_rk_three_balls_agree() {
+  using fixed_model = decltype(three_balls<3>());
+  using dynamic_model = decltype(three_balls<dynamic>());
+  nsts::rk_moreau<fixed_model, Tableau> a(three_balls<3>());      // enumerative_lcp<3>
+  nsts::rk_moreau<dynamic_model, Tableau> b(three_balls<dynamic>());  // lemke_lcp<dynamic>
+  nsts::state<3> x{0.0, nsts::vector<3>(1.0, 0.7, 0.4), nsts::vector<3>::Zero()};
+  nsts::state<dynamic> y{0.0, x.q, x.v};
+  double d = 0.0;
+  long contact_steps = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const auto ra = a.step(x, 1e-3);
+    const auto rb = b.step(y, 1e-3);
+    ASSERT_TRUE(ra.ok()) << "fixed sizes, step " << k << ": " << nsts::to_string(ra.status);
+    ASSERT_TRUE(rb.ok()) << "run-time sizes, step " << k << ": " << nsts::to_string(rb.status);
+    contact_steps += rb.active_contacts > 0;
+    d = std::max(d, (x.q - y.q).cwiseAbs().maxCoeff());
+    d = std::max(d, (x.v - y.v).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(contact_steps, 100);
+  EXPECT_EQ(x.q.minCoeff() >= 0.0 && x.v.cwiseAbs().maxCoeff() < 1e-9, true)
+      << "the balls end at rest";
+  EXPECT_LT(d, 1e-12);
+}
+
+TEST(Sizes, RkMoreauFixedAndDynamicThreeBallsAgree) {
+  expect_rk_three_balls_agree<nsts::radau_iia_3>();
+  expect_rk_three_balls_agree<nsts::radau_iia_5>();
+  expect_rk_three_balls_agree<nsts::lobatto_iiia_4>();
+}
+
 }  // namespace

@@ -153,6 +153,48 @@ TEST(LemkeLcp, PivotCountsOnHandProblems) {
   EXPECT_EQ(z.size(), 0);
 }
 
+// Near-ties in the ratio test: with W diagonal and one qᵢ of round-off size next to an O(1) one,
+// the first pivot leaves z₀ = 1.5 and the row of wᵢ at 1.5 − |qᵢ|, within the 1e-12 tie band, so
+// z₀ may leave one pivot before wᵢ does and the terminal basis has wᵢ = qᵢ < 0: 100 % of the
+// componentwise residual. (Met in a three-ball RK–Moreau run: W = I, q = (−1.5, −2.33e-13).)
+// The support correction must solve these; the answer is independent: zᵢ = −qᵢ / Wᵢᵢ.
+template <class Solver>
+void expect_diagonal_near_ties_solved(const Solver& solver) {
+  const double tiny[] = {2.3314683517128287e-13, 1e-13, 5e-16, 1e-300};
+  for (const double t : tiny) {
+    for (const Eigen::Index big : {0, 1}) {
+      SCOPED_TRACE("tiny = " + std::to_string(t) + ", O(1) entry at " + std::to_string(big));
+      Eigen::MatrixXd W = Eigen::MatrixXd::Zero(2, 2);
+      W.diagonal() << 1.0, 1.0;
+      Eigen::VectorXd q = Eigen::VectorXd::Constant(2, -t);
+      q(big) = -1.5;
+      Eigen::VectorXd z;
+      nsts::lcp_report r = solver.solve(W, q, z);
+      EXPECT_EQ(r.status, lcp_status::solved) << "residual " << r.residual;
+      EXPECT_EQ(z, -q);
+      // A non-unit diagonal and a third contact at exactly zero.
+      Eigen::MatrixXd W3 = Eigen::MatrixXd::Zero(3, 3);
+      W3.diagonal() << 2.0, 0.5, 4.0;
+      Eigen::VectorXd q3(3);
+      q3 << -t, -t, 0.0;
+      q3(big) = -3.0;
+      z.resize(0);
+      r = solver.solve(W3, q3, z);
+      EXPECT_EQ(r.status, lcp_status::solved) << "residual " << r.residual;
+      ASSERT_EQ(z.size(), 3);
+      for (Eigen::Index i = 0; i < 3; ++i) {
+        const double exact = -q3(i) / W3(i, i);
+        EXPECT_NEAR(z(i), exact, 1e-15 * std::abs(exact)) << "i = " << i;
+      }
+    }
+  }
+}
+
+TEST(LemkeLcp, NearTiesInTheRatioTestStillSolve) {
+  expect_diagonal_near_ties_solved(lemke{});
+  expect_diagonal_near_ties_solved(nsts::lemke_lcp<3>{});
+}
+
 // Murty's matrix M (1 on the diagonal, 2 above), d = e.
 //
 // q = −e: every ratio of the first pivot ties; the lexicographic rule compares the rows

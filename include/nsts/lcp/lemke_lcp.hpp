@@ -88,7 +88,9 @@ struct lemke_no_workspace {};
 /// **Result check.** At a terminal basis with support `S` (the basic `z`'s), one refinement
 /// step solves `W_SS z_S = −q_S` by partial-pivoting LU (that matrix is nonsingular for a
 /// complementary basis) and keeps whichever of the tableau's `z` and the refined one has the
-/// smaller residual. `solved` is reported only when the shared scaled natural-map residual
+/// smaller residual; if that still misses the tolerance, up to three support corrections
+/// re-solve on `S ∪ {i : wᵢ < 0}` (minus the `zᵢ ≤ 0`), each kept only when it lowers the
+/// residual (near-ties in the ratio test can end one pivot early). `solved` is reported only when the shared scaled natural-map residual
 /// (lcp_residual) is within `tolerance`; a terminal basis that misses it (round-off on a badly
 /// conditioned problem) is reported as `no_solution`. `q ≥ 0` gives `z = 0` with no pivot.
 ///
@@ -475,6 +477,22 @@ struct lemke_lcp {
         zt = f.zr;
         res = rr;
       }
+    }
+    // Support correction, on a terminal basis that still misses the tolerance: the ratio test
+    // takes ratios within 1e-12 (relative) for ties and lets z₀ leave first, so a basic wᵢ that
+    // was about to reach zero may stay at −1e-12·z₀. Absolute round-off, but 100 % of the
+    // componentwise residual when |qᵢ| is that small (met: W = I, q = (−1.5, −2.3e−13), a
+    // ball hitting its wall at t ≈ 2 next to one at rest). Each pass re-solves on
+    // S = {i : zᵢ > 0} ∪ {i : wᵢ < 0} and keeps the result only while the residual decreases.
+    for (int pass = 0; at_solution && refine && res > tolerance && pass < 3; ++pass) {
+      residual(W, q, zt, f);  // f.w = W zt + q
+      Eigen::Index m = 0;
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (zt(i) > 0.0 || f.w(i) < 0.0) f.support(m++) = i;
+      const double rr = support_solve(W, q, m, f);
+      if (!(rr < res)) break;
+      zt = f.zr;
+      res = rr;
     }
     z.derived() = zt;
     rep.residual = res;
