@@ -25,7 +25,8 @@
 // sizes/<scene>/<variant>: the same trajectories (and three independent balls, 3 DOF and 3
 // contacts, h = 1/512 over [0, 4]) with fixed sizes, with nsts::dynamic sizes and their default
 // backend (lemke_lcp<dynamic>), and with dynamic sizes and the fixed model's backend
-// (scalar_lcp, enumerative_lcp<3>).
+// (scalar_lcp, enumerative_lcp<3>). sizes/adaptive_<scene>/<fixed|dynamic>: adaptive_moreau
+// (h_max = 10 ms; 2048 accepted steps from the scene's start, h = 1/512 or 1/256 proposed).
 
 #include <benchmark/benchmark.h>
 
@@ -245,8 +246,9 @@ void register_sizes(const std::string& name, Make make, const nsts::state<N>& x0
     nsts::state<N> x = x0;
     for (auto _ : st) {
       x = x0;  // same size: an assignment, no allocation
+      double hk = h;  // adaptive: the first proposal, then the stepper's
       for (int k = 0; k < trajectory_steps; ++k) {
-        const nsts::step_result r = stepper.step(x, h);
+        const nsts::step_result r = nsts_perf::take_step(stepper, x, hk);
         if (!r.ok()) {
           st.SkipWithError(nsts::to_string(r.status));
           return;
@@ -335,6 +337,31 @@ void register_all() {
             nsts_perf::make_three_balls<dynamic>());
       },
       nsts_perf::three_balls_initial_state<dynamic>(), h_ball);
+  // Adaptive Moreau (a step is an accepted step; h_max = 10 ms): its two inner steppers'
+  // operators are recomputed at almost every step (h changes), into kept storage.
+  nsts::adaptive_moreau_parameters ap;
+  ap.h_max = 1e-2;
+  register_sizes(
+      "adaptive_ball/fixed",
+      [=] {
+        return nsts::adaptive_moreau<sc::bouncing_ball_model>(sc::make_bouncing_ball(bp), ap);
+      },
+      sc::bouncing_ball_initial_state(bp), h_ball);
+  register_sizes(
+      "adaptive_ball/dynamic",
+      [=] { return nsts::adaptive_moreau<ball_d>(nsts_perf::make_dynamic_ball(bp), ap); }, ball0,
+      h_ball);
+  register_sizes(
+      "adaptive_oscillator/fixed",
+      [=] {
+        return nsts::adaptive_moreau<sc::linear_oscillator_model>(sc::make_linear_oscillator(op),
+                                                                  ap);
+      },
+      sc::linear_oscillator_initial_state(op), h_osc);
+  register_sizes(
+      "adaptive_oscillator/dynamic",
+      [=] { return nsts::adaptive_moreau<osc_d>(nsts_perf::make_dynamic_oscillator(op), ap); },
+      osc0, h_osc);
 }
 
 }  // namespace

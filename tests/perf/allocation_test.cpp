@@ -333,7 +333,22 @@ TEST(Allocation, DynamicSizes) {
       [&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::classical_rk4>(ball); }, ball0,
       1e-3, 4000);
   report(k, "half_explicit rk4, ball");
-  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g, &i, &j, &k}) {
+  // Adaptive: h changes at almost every accepted step (new LTI operators in both inner
+  // steppers), the attempts copy the state; 400 accepted steps go through the bounces and the
+  // accumulation onto the ground.
+  nsts::adaptive_moreau_parameters ap;
+  ap.h_max = 1e-2;
+  const auto l = dynamic_run([&] { return nsts::adaptive_moreau<ball_t>(ball, ap); }, ball0, 1e-3,
+                             400);
+  report(l, "adaptive_moreau, ball");
+  const auto m = dynamic_run([&] { return nsts::adaptive_moreau<osc_t>(osc, ap); }, osc0,
+                             1.0 / 256, 400);
+  report(m, "adaptive_moreau, loaded oscillator");
+  const auto n = dynamic_run([&] { return nsts::adaptive_moreau<balls_t>(balls, ap); }, balls0,
+                             1e-3, 400);
+  report(n, "adaptive_moreau, three balls");
+  for (const auto* r : {&l, &m, &n}) EXPECT_GE(r->first.contact_steps, 1);
+  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g, &i, &j, &k, &l, &m, &n}) {
     EXPECT_GT(r->first.first_step_malloc, 0) << "the workspaces are sized on the first step";
     EXPECT_EQ(r->again.first_step_malloc + r->again.later_malloc, 0);
     EXPECT_EQ(r->again.first_step_new + r->again.later_new, 0);

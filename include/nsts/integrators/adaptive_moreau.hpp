@@ -14,6 +14,7 @@
 #include <nsts/integrators/moreau_jean.hpp>
 #include <nsts/lcp/lcp_backend.hpp>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace nsts {
@@ -224,15 +225,44 @@ class adaptive_moreau {
   }
 
   /// Takes one accepted step from `x`, trying min(h, h_max) first (see the class comment).
-  /// On success x = (t_k + last_step(), q_{½}, v_{½}); on failure x is unchanged.
+  /// On success x = (t_k + last_step(), q_{½}, v_{½}); on failure x is unchanged. With
+  /// run-time sizes the new q and v are swapped in from the stepper's workspace (as in
+  /// moreau_jean::step): `x.q.data()` and `x.v.data()` change, their sizes do not.
   step_result advance(state_type& x, double h) {
     detail::require_positive("h", h);
+    // The attempts' states and gaps: locals for compile-time sizes, the kept workspace for
+    // run-time sizes (sized on the first step; no allocation in later steps).
+    if constexpr (fixed_sizes) {
+      workspace w;
+      return advance_with(x, h, w);
+    } else {
+      return advance_with(x, h, ws_);
+    }
+  }
+
+ private:
+  static constexpr bool fixed_sizes = N != dynamic && M != dynamic;
+  // One attempt's trial states: the full step, the first half-step and the candidate (the
+  // second half-step), its impulse, and the gaps the guard compares.
+  struct workspace {
+    state_type full, mid, end;
+    contact_vector impulse, g0, g_mid, g_end;
+  };
+  struct attempt {
+    double err = 0.0;
+    double excess = 0.0;  // largest new penetration (guard)
+    bool guard_ok = true;
+    bool event = false;
+    int active_contacts = 0;
+  };
+
+  step_result advance_with(state_type& x, double h, workspace& w) {
     step_result out;
     double ht = std::min(h, p_.h_max);
     const double t0 = x.t;
     for (int rejections = 0;; ++rejections) {
       attempt a;
-      if (!try_step(x, ht, a, out)) {
+      if (!try_step(x, ht, w, a, out)) {
         out.work.rejected_steps += rejections;
         return out;
       }
@@ -240,9 +270,10 @@ class adaptive_moreau {
       if (accepted) {
         out.work.rejected_steps += rejections;
         out.active_contacts = a.active_contacts;
-        x = std::move(a.end);
         x.t = t0 + ht;
-        impulse_ = a.impulse;
+        detail::commit(x.q, w.end.q);  // run-time sizes: buffers swapped, not copied
+        detail::commit(x.v, w.end.v);
+        detail::commit(impulse_, w.impulse);
         last_step_ = ht;
         last_error_ = a.err;
         last_rejections_ = rejections;
@@ -262,56 +293,52 @@ class adaptive_moreau {
     }
   }
 
- private:
-  struct attempt {
-    state_type end;
-    contact_vector impulse;
-    double err = 0.0;
-    double excess = 0.0;  // largest new penetration (guard)
-    bool guard_ok = true;
-    bool event = false;
-    int active_contacts = 0;
-  };
-
   double order_for(bool event) const noexcept {
     return p_.p1_without_events && !event ? 1.0 : static_cast<double>(p_.order);
   }
 
   // One attempt of size h: the full step and the two half-steps, their estimate and guard.
   // false (out.status set) when a sub-step fails; x is never modified.
-  bool try_step(const state_type& x, double h, attempt& a, step_result& out) {
-    state_type full = x;
-    const step_result r1 = full_.step(full, h);
+  bool try_step(const state_type& x, double h, workspace& w, attempt& a, step_result& out) {
+    w.full = x;  // into the workspace's storage (same sizes: a copy, no allocation)
+    const step_result r1 = full_.step(w.full, h);
     out.work += r1.work;
     if (!r1.ok()) {
       out.status = r1.status;
       return false;
     }
-    state_type mid = x;
-    const step_result r2 = half_.step(mid, 0.5 * h);
+    w.mid = x;
+    const step_result r2 = half_.step(w.mid, 0.5 * h);
     out.work += r2.work;
     if (!r2.ok()) {
       out.status = r2.status;
       return false;
     }
-    a.impulse = half_.impulse();
-    a.end = mid;
-    const step_result r3 = half_.step(a.end, 0.5 * h);
+    w.impulse = half_.impulse();
+    w.end = w.mid;
+    const step_result r3 = half_.step(w.end, 0.5 * h);
     out.work += r3.work;
     if (!r3.ok()) {
       out.status = r3.status;
       return false;
     }
-    a.impulse += half_.impulse();
+    w.impulse += half_.impulse();
     a.event = r1.active_contacts > 0 || r2.active_contacts > 0 || r3.active_contacts > 0;
     a.active_contacts = std::max(r2.active_contacts, r3.active_contacts);
-    a.err = scaled_error(a.end.q - full.q, x.q, a.end.q, atol_, rtol_);
+    a.err = scaled_error(w.end.q - w.full.q, x.q, w.end.q, atol_, rtol_);
     if (p_.guard) {
+      // New penetration: max over contacts of max(0, −g(q_mid), −g(q_end)) − max(0, −g(q_k)).
       const auto& c = model().constraints();
-      const contact_vector pen0 = (-c.gap(x.q)).cwiseMax(0.0);
-      const contact_vector pen_mid = (-c.gap(mid.q)).cwiseMax(0.0);
-      const contact_vector pen_end = (-c.gap(a.end.q)).cwiseMax(0.0);
-      a.excess = pen0.size() == 0 ? 0.0 : (pen_mid.cwiseMax(pen_end) - pen0).maxCoeff();
+      detail::gap_into(c, x.q, w.g0);
+      detail::gap_into(c, w.mid.q, w.g_mid);
+      detail::gap_into(c, w.end.q, w.g_end);
+      double excess = w.g0.size() == 0 ? 0.0 : -std::numeric_limits<double>::infinity();
+      for (Eigen::Index i = 0; i < w.g0.size(); ++i) {
+        const double pen0 = std::max(-w.g0(i), 0.0);
+        const double pen = std::max(std::max(-w.g_mid(i), 0.0), std::max(-w.g_end(i), 0.0));
+        excess = std::max(excess, pen - pen0);
+      }
+      a.excess = excess;
       a.guard_ok = a.excess <= p_.atol;
     }
     return true;
@@ -327,6 +354,7 @@ class adaptive_moreau {
   double last_error_ = std::numeric_limits<double>::quiet_NaN();
   int last_rejections_ = 0;
   bool last_event_ = false;
+  std::conditional_t<fixed_sizes, char, workspace> ws_{};  // run-time sizes (see advance())
 };
 
 }  // namespace nsts

@@ -153,6 +153,7 @@ class moreau_jean {
     state_type next;
     contact_vector P, Uk, gbar, b;
     vector_type v_free;
+    vector_type load, dv_load;  // h·f(t + θh) and M̂⁻¹ of it (a time-dependent load only)
     // The active-set extraction, kept for run-time sizes only: with compile-time sizes it is a
     // local of the LCP call (a 1-contact step never touches it; kept here it would be
     // constructed on every step).
@@ -203,42 +204,54 @@ class moreau_jean {
   using minvh_type = std::conditional_t<sparse, Eigen::SparseMatrix<double>, matrix<N, M>>;
   using delassus_type = std::conditional_t<sparse, Eigen::SparseMatrix<double>, matrix<M, M>>;
 
-  template <class B>
-  auto mhat_solve(const Eigen::MatrixBase<B>& b, const vector_type& q) const {
+  // dst = M̂⁻¹ b, written into dst's storage (no temporary: with run-time sizes nothing is
+  // allocated once dst has b's shape). dst must not alias b.
+  template <class Dst, class B>
+  void mhat_solve_into(Dst& dst, const Eigen::MatrixBase<B>& b, const vector_type& q) const {
     if constexpr (lti_mhat_is_m) {
-      return typename B::PlainObject(model_.inertia().solve(q, b));
+      dst.noalias() = model_.inertia().solve(q, b);
     } else {
-      return typename B::PlainObject(lu_.solve(b));
+      dst.noalias() = lu_.solve(b);
     }
   }
 
+  // The LTI operators for step size h, recomputed only when h changes (an adaptive driver
+  // changes it at almost every step: every product and solve here writes into kept storage, so
+  // with run-time sizes a new h allocates nothing once the operators have their shapes).
   void prepare_lti(double h, const vector_type& q) {
     if (h == cached_h_) return;
     const auto& H = model_.constraints().jacobian();
     if constexpr (sparse) {
-      // W = Hᵀ M⁻¹ H does not depend on h here (M̂ = M): assembled once per run.
+      // W = Hᵀ M⁻¹ H does not depend on h here (M̂ = M): assembled on the first step only.
       // M⁻¹H by scaling H's rows in place: O(nnz). (Eigen's diagonal × sparse product
       // assigned to a sparse matrix moved memory quadratically: 1e5 beads took seconds.)
-      MinvH_ = H;
-      MinvH_.makeCompressed();
-      const auto& masses = model_.inertia().masses();
-      for (Eigen::Index j = 0; j < MinvH_.outerSize(); ++j)
-        for (typename minvh_type::InnerIterator e(MinvH_, j); e; ++e) e.valueRef() /= masses(e.row());
-      W_ = (H.transpose() * MinvH_).pruned();
-      prepare_free_map(h, q);
-      cached_h_ = h;
-      return;
-    }
-    if constexpr (!lti_mhat_is_m) {
-      const double ht = h * p_.theta;
-      matrix_nn Mhat = model_.inertia().mass(q);
-      if constexpr (lti_has_C) Mhat += ht * model_.force().damping();
-      if constexpr (lti_has_K) Mhat += ht * ht * model_.force().stiffness();
-      lu_.compute(Mhat);
-    }
-    if constexpr (!sparse) {
-      MinvH_ = mhat_solve(H, q);
-      W_ = H.transpose() * MinvH_;
+      if (!(cached_h_ == cached_h_)) {  // NaN: no step yet
+        MinvH_ = H;
+        MinvH_.makeCompressed();
+        const auto& masses = model_.inertia().masses();
+        for (Eigen::Index j = 0; j < MinvH_.outerSize(); ++j)
+          for (typename minvh_type::InnerIterator e(MinvH_, j); e; ++e)
+            e.valueRef() /= masses(e.row());
+        W_ = (H.transpose() * MinvH_).pruned();
+      }
+    } else {
+      if constexpr (!lti_mhat_is_m) {
+        // M̂ = M + hθC + h²θ²K, factorized in place (scratch_ then serves prepare_free_map).
+        const double ht = h * p_.theta;
+        matrix_nn& Mhat = scratch_;
+        if constexpr (detail::has_masses<typename Model::inertia_type>::value) {
+          const auto& m = model_.inertia().masses();
+          Mhat.setZero(m.size(), m.size());
+          Mhat.diagonal() = m;
+        } else {
+          Mhat = model_.inertia().mass(q);
+        }
+        if constexpr (lti_has_C) Mhat += ht * model_.force().damping();
+        if constexpr (lti_has_K) Mhat += ht * ht * model_.force().stiffness();
+        lu_.compute(Mhat);
+      }
+      mhat_solve_into(MinvH_, H, q);
+      W_.noalias() = H.transpose() * MinvH_;
     }
     prepare_free_map(h, q);
     cached_h_ = h;
@@ -249,15 +262,26 @@ class moreau_jean {
   //     B = I − h M̂⁻¹ (C + hθ K),  D = −h M̂⁻¹ K,  a = h M̂⁻¹ f  (when f is constant),
   // computed here once per h: a step is then two mat-vecs and no solve.
   void prepare_free_map(double h, const vector_type& q) {
-    const Eigen::Index n = q.size();
     if constexpr (lti_has_C || lti_has_K) {
-      matrix_nn S = matrix_nn::Zero(n, n);
-      if constexpr (lti_has_C) S += model_.force().damping();
-      if constexpr (lti_has_K) S += (h * p_.theta) * model_.force().stiffness();
-      B_ = matrix_nn::Identity(n, n) - h * mhat_solve(S, q);
-      if constexpr (lti_has_K) D_ = -h * mhat_solve(model_.force().stiffness(), q);
+      matrix_nn& S = scratch_;  // M̂ is factorized (prepare_lti): its storage holds S = C + hθK
+      if constexpr (lti_has_C) {
+        S = model_.force().damping();
+        if constexpr (lti_has_K) S += (h * p_.theta) * model_.force().stiffness();
+      } else {
+        S = (h * p_.theta) * model_.force().stiffness();
+      }
+      mhat_solve_into(B_, S, q);
+      B_ *= -h;
+      B_.diagonal().array() += 1.0;
+      if constexpr (lti_has_K) {
+        mhat_solve_into(D_, model_.force().stiffness(), q);
+        D_ *= -h;
+      }
     }
-    if constexpr (lti_constant_load) a_ = h * mhat_solve(model_.force().load(0.0), q);
+    if constexpr (lti_constant_load) {
+      mhat_solve_into(a_, model_.force().load(0.0), q);
+      a_ *= h;
+    }
   }
 
   void step_lti(const state_type& x, double h, workspace& w, step_result& r) {
@@ -276,7 +300,9 @@ class moreau_jean {
     if constexpr (lti_constant_load) {
       v_free += a_;
     } else if constexpr (force_type::has_load) {
-      v_free += mhat_solve(vector_type(h * model_.force().load(x.t + th * h)), x.q);
+      w.load = h * model_.force().load(x.t + th * h);
+      mhat_solve_into(w.dv_load, w.load, x.q);
+      v_free += w.dv_load;
     }
     r.work.force_evaluations = 1;
     contact_vector& Uk = w.Uk;
@@ -386,6 +412,7 @@ class moreau_jean {
   // LTI cache (constants of the run for a constant h).
   double cached_h_ = std::numeric_limits<double>::quiet_NaN();
   std::conditional_t<lti_mhat_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu_{};
+  std::conditional_t<lti_mhat_is_m || sparse, char, matrix_nn> scratch_{};  // M̂, then C + hθK
   minvh_type MinvH_;
   delassus_type W_;
   // Per-step work vectors of run-time sizes (see step()).

@@ -47,7 +47,11 @@ class linear_force {
     detail::require_finite("K", K_.reshaped());
   }
 
-  vector_type load(double t) const { return load_(t); }
+  /// `f(t)`: a reference to f₀ for the constant load (no copy: steppers read it when h
+  /// changes), a vector otherwise.
+  std::conditional_t<load_is_constant, const vector_type&, vector_type> load(double t) const {
+    return load_(t);
+  }
   const matrix_type& damping() const noexcept { return C_; }
   const matrix_type& stiffness() const noexcept { return K_; }
 
