@@ -188,8 +188,11 @@ void register_overhead(const std::string& scene, const Model& model, const nsts:
     const auto run = [&](auto sum) {
       for (auto _ : st) {
         nsts::state<1> x = x0;
-        benchmark::DoNotOptimize(x.q.data());
-        benchmark::DoNotOptimize(x.v.data());
+        // The values, as the hand loop's DoNotOptimize(y): DoNotOptimize(x.q.data()) escapes
+        // x's storage to an asm with a memory clobber, after which GCC keeps x in memory
+        // across every step (any call in the loop, the step's cold throws, might read it).
+        benchmark::DoNotOptimize(x.q(0));
+        benchmark::DoNotOptimize(x.v(0));
         for (int k = 0; k < trajectory_steps; ++k) {
           const nsts::step_result r = mj.step(x, h);
           if (!r.ok()) {
@@ -199,8 +202,8 @@ void register_overhead(const std::string& scene, const Model& model, const nsts:
           if constexpr (decltype(sum)::value) work += r.work;
         }
         steps += trajectory_steps;
-        benchmark::DoNotOptimize(x.q.data());
-        benchmark::DoNotOptimize(x.v.data());
+        benchmark::DoNotOptimize(x.q(0));
+        benchmark::DoNotOptimize(x.v(0));
         benchmark::ClobberMemory();
       }
     };

@@ -177,7 +177,16 @@ class moreau_jean {
       // either makes q_{k+1} non-finite (it is q_k + h((1−θ)v_k + θv_{k+1}), and v_{k+1}
       // holds v_k, or B v_k with every entry touched, 0·∞ being NaN) or makes the LCP fail.
       // The input is therefore reported as before, by the exception, and x is untouched.
-      if constexpr (Model::is_lti) check_step_input(x, h);
+      if constexpr (Model::is_lti) {
+        if constexpr (fixed_sizes) {
+          // On a copy: x's address reaching this out-of-line path would keep x in memory in
+          // the caller's loop (its q and v would round-trip through the stack every step).
+          const state_type copy = x;
+          check_step_input(copy, h);
+        } else {
+          check_step_input(x, h);
+        }
+      }
       if (r.ok()) r.status = step_status::non_finite;
     }
     if (r.ok()) {
