@@ -89,10 +89,11 @@ struct lemke_no_workspace {};
 /// step solves `W_SS z_S = −q_S` by partial-pivoting LU (that matrix is nonsingular for a
 /// complementary basis) and keeps whichever of the tableau's `z` and the refined one has the
 /// smaller residual; if that still misses the tolerance, up to three support corrections
-/// re-solve on `S ∪ {i : wᵢ < 0}` (minus the `zᵢ ≤ 0`), each kept only when it lowers the
-/// residual (near-ties in the ratio test can end one pivot early). `solved` is reported only when the shared scaled natural-map residual
-/// (lcp_residual) is within `tolerance`; a terminal basis that misses it (round-off on a badly
-/// conditioned problem) is reported as `no_solution`. `q ≥ 0` gives `z = 0` with no pivot.
+/// re-solve on `{i : zᵢ > 0} ∪ {i : wᵢ < 0}`, each kept only when it lowers the residual
+/// (near-ties in the ratio test can end one pivot early). `solved` is reported only when the
+/// shared scaled natural-map residual (lcp_residual) is within `tolerance`; a terminal basis
+/// that misses it (round-off on a badly conditioned problem) is reported as `no_solution`.
+/// `q ≥ 0` gives `z = 0` with no pivot.
 ///
 /// **Warm start.** A warm start `z` of size `n` is used only to *guess* the solution's support
 /// `S = {i : zᵢ > 0}`: the guess `z_S = −W_SS⁻¹ q_S` is accepted (with `iterations = 0`) when it
