@@ -7,6 +7,8 @@
 #include "test_scenes.hpp"
 
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <nsts/nsts.hpp>
 #include <string>
 
@@ -152,6 +154,28 @@ struct failing_backend {
     return {nsts::lcp_status::no_solution, 3, 1.0};
   }
 };
+
+TEST(MoreauJean, OverflowingResultIsReportedNotThrown) {
+  // Finite input whose result overflows: a numerical failure (status non_finite), not bad
+  // input; the state is left as it was. The ball's force does not read t, so t's finiteness
+  // is tested through t + h with q and v (moreau_jean::step_with): t = DBL_MAX must pass.
+  const double big = std::numeric_limits<double>::max();
+  nsts::moreau_jean<nsts::scenes::bouncing_ball_model> mj(nsts::scenes::make_bouncing_ball());
+  // q + h((1−θ)v + θv') overflows; t + h overflows (with h f, hence v').
+  const std::pair<state<1>, double> overflows[] = {
+      {state<1>{0.0, vector<1>(0.9 * big), vector<1>(0.9 * big)}, 1.0},
+      {state<1>{big, vector<1>(1.0), vector<1>(0.0)}, big}};
+  for (const auto& [start, h] : overflows) {
+    state<1> x = start;
+    const auto r = mj.step(x, h);
+    EXPECT_EQ(r.status, nsts::step_status::non_finite) << "t = " << start.t << ", h = " << h;
+    EXPECT_TRUE(nsts_test::same_bits(x, start));
+  }
+  // t = DBL_MAX with an h too small to move it: a finite result, a successful step.
+  state<1> x{big, vector<1>(1.0), vector<1>(0.0)};
+  EXPECT_TRUE(mj.step(x, 1e-3).ok());
+  EXPECT_EQ(x.t, big);
+}
 
 TEST(MoreauJean, LcpFailureLeavesStateUntouched) {
   nsts::moreau_jean<nsts::scenes::linear_oscillator_model, failing_backend> mj(

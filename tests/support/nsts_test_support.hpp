@@ -47,9 +47,9 @@ bool same_bits(const State& a, const State& b) {
   return std::memcmp(&a.t, &b.t, sizeof(double)) == 0 && same(a.q, b.q) && same(a.v, b.v);
 }
 
-/// A step from `good` with one coefficient of q or v made non-finite (NaN, +∞, −∞ in each entry
-/// in turn) throws nsts::invalid_argument naming it ("q[i]", "v[i]") and changes neither the
-/// state passed nor the stepper: the step from `good` that follows gives, bit for bit, the
+/// A step from `good` with t or one coefficient of q or v made non-finite (NaN, +∞, −∞ in each
+/// in turn) throws nsts::invalid_argument naming it ("t = ", "q[i]", "v[i]") and changes neither
+/// the state passed nor the stepper: the step from `good` that follows gives, bit for bit, the
 /// state, status and impulses of `reference`, a copy of the stepper taken before (it never
 /// saw the bad input).
 template <class Stepper, class State>
@@ -58,6 +58,15 @@ void expect_non_finite_state_rejected(Stepper& stepper, Stepper reference, const
   const double bad_values[] = {std::numeric_limits<double>::quiet_NaN(),
                                std::numeric_limits<double>::infinity(),
                                -std::numeric_limits<double>::infinity()};
+  // t (the LTI Moreau–Jean step of a force that does not read t detects it through t + h in
+  // its result test, not by a test of its own: the same exception must come out of both).
+  for (const double b : bad_values) {
+    State bad = good;
+    bad.t = b;
+    const State before = bad;
+    EXPECT_TRUE(throws_naming([&] { stepper.step(bad, h); }, "t = ")) << "t = " << b;
+    EXPECT_TRUE(same_bits(bad, before)) << "t = " << b;
+  }
   for (int which = 0; which < 2; ++which) {
     for (long i = 0; i < static_cast<long>(good.q.size()); ++i) {
       for (const double b : bad_values) {

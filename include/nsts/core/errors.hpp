@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <nsts/core/compiler.hpp>
 
 namespace nsts {
 
@@ -27,15 +28,10 @@ inline std::string format_value(double value) {
   return os.str();
 }
 
-// The throwing halves of the checks below: out of line and cold, so that a check on a hot path
-// (every step checks h and the state) is a comparison and a branch, and the function around it
-// stays small enough to inline (an inlined throw — string building, the exception object — kept
-// Moreau–Jean's step out of line and cost a third of a 1-DOF step).
-#if defined(__GNUC__)
-#define NSTS_COLD __attribute__((cold, noinline))
-#else
-#define NSTS_COLD
-#endif
+// The throwing halves of the checks below: out of line and cold (NSTS_COLD, compiler.hpp), so
+// that a check on a hot path (every step checks h and the state) is a comparison and a branch,
+// and the function around it stays small enough to inline (an inlined throw — string building,
+// the exception object — kept Moreau–Jean's step out of line and cost a third of a 1-DOF step).
 
 [[noreturn]] NSTS_COLD inline void throw_requirement(const char* parameter, double value,
                                                      const char* requirement) {
@@ -60,7 +56,6 @@ inline std::string format_value(double value) {
                          "] = " + format_value(value) + ": must be finite");
 }
 
-#undef NSTS_COLD
 
 /// Throws nsts::invalid_argument "<parameter> = <value>: <requirement>" unless `ok`.
 inline void require(bool ok, const char* parameter, double value, const char* requirement) {

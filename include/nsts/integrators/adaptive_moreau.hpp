@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nsts/core/compiler.hpp>
 #include <nsts/core/errors.hpp>
 #include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
@@ -241,6 +242,14 @@ class adaptive_moreau {
   }
 
  private:
+  // One Moreau–Jean sub-step, out of line: moreau_jean::step is always inlined (for a
+  // caller's loop of fixed-size steps), and inlined three times into advance it made the
+  // adaptive step slower than three calls (the ball: 88–98 ns per accepted step inlined,
+  // 71–84 ns out of line, in alternated runs; docs/performance.md, stop 13).
+  NSTS_NOINLINE static step_result sub_step(base_type& stepper, state_type& x, double h) {
+    return stepper.step(x, h);
+  }
+
   static constexpr bool fixed_sizes = N != dynamic && M != dynamic;
   // One attempt's trial states: the full step, the first half-step and the candidate (the
   // second half-step), its impulse, and the gaps the guard compares.
@@ -301,14 +310,14 @@ class adaptive_moreau {
   // false (out.status set) when a sub-step fails; x is never modified.
   bool try_step(const state_type& x, double h, workspace& w, attempt& a, step_result& out) {
     w.full = x;  // into the workspace's storage (same sizes: a copy, no allocation)
-    const step_result r1 = full_.step(w.full, h);
+    const step_result r1 = sub_step(full_, w.full, h);
     out.work += r1.work;
     if (!r1.ok()) {
       out.status = r1.status;
       return false;
     }
     w.mid = x;
-    const step_result r2 = half_.step(w.mid, 0.5 * h);
+    const step_result r2 = sub_step(half_, w.mid, 0.5 * h);
     out.work += r2.work;
     if (!r2.ok()) {
       out.status = r2.status;
@@ -316,7 +325,7 @@ class adaptive_moreau {
     }
     w.impulse = half_.impulse();
     w.end = w.mid;
-    const step_result r3 = half_.step(w.end, 0.5 * h);
+    const step_result r3 = sub_step(half_, w.end, 0.5 * h);
     out.work += r3.work;
     if (!r3.ok()) {
       out.status = r3.status;

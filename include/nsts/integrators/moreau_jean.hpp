@@ -18,6 +18,17 @@
 namespace nsts {
 namespace detail {
 
+/// True when t, every coefficient of q and every coefficient of v are finite, with one test:
+/// x − x is +0 for a finite x and NaN for ±∞ or NaN, so the sum of those differences is 0 or
+/// NaN, and only NaN compares unequal to itself (one compare and one branch in a 1-DOF step,
+/// where t, q and v tested apart cost three branches of their own).
+template <int N>
+bool all_finite(const state<N>& s) {
+  const double d = (s.t - s.t) + (s.q.array() - s.q.array()).sum() +
+                   (s.v.array() - s.v.array()).sum();
+  return d == d;
+}
+
 /// dst = src; for run-time sizes a swap of the buffers instead (src then holds dst's old
 /// coefficients, of the same size: no copy, no allocation). For the work vectors of a step.
 template <class V>
@@ -111,10 +122,14 @@ class moreau_jean {
   /// run-time sizes the new q and v are swapped in from the stepper's workspace: `x.q.data()`
   /// and `x.v.data()` change from one step to the next (sizes do not). A non-finite q or v
   /// throws as documented; for an LTI model it is detected through the step's result, so the
-  /// LCP backend may see it first (a step then costs no finiteness test of its input).
-  step_result step(state_type& x, double h) {
+  /// LCP backend may see it first (a step then costs no finiteness test of its input), and so
+  /// is a non-finite t when the force does not read t (no load, or a constant one). A finite
+  /// input whose result overflows is reported as step_status::non_finite.
+  NSTS_INLINE step_result step(state_type& x, double h) {
     if constexpr (Model::is_lti) {
       check_step_size(x, h);  // q and v: checked through the result (see step_with)
+      // t too, unless the force reads it (f(t + θh) must not see a non-finite t).
+      if constexpr (!lti_t_checked_through_result) check_step_time(x);
     } else {
       check_step_input(x, h);
     }
@@ -130,16 +145,19 @@ class moreau_jean {
   }
 
  private:
-  // h, t and the sizes. (An h equal to the one the LTI operators were computed for passed
-  // this check then: cached_h_ starts as NaN and is only ever set to a checked h.)
+  // h and the sizes. (An h equal to the one the LTI operators were computed for passed this
+  // check then: cached_h_ starts as NaN and is only ever set to a checked h.)
   void check_step_size(const state_type& x, double h) const {
     if (!(h == cached_h_)) detail::require_positive("h", h);
     detail::require_size("q", x.q.size(), model_.dofs());
     detail::require_size("v", x.v.size(), model_.dofs());
+  }
+  static void check_step_time(const state_type& x) {
     detail::require(std::isfinite(x.t), "t", x.t, "must be finite");
   }
   void check_step_input(const state_type& x, double h) const {
     check_step_size(x, h);
+    check_step_time(x);
     detail::require_finite("q", x.q);
     detail::require_finite("v", x.v);
   }
@@ -163,7 +181,7 @@ class moreau_jean {
   // The step proper: writes the trial state into w.next and w.P (every coefficient, on every
   // path that reports success; failure paths leave them unread) and commits them to x and P_
   // on success only.
-  step_result step_with(state_type& x, double h, workspace& w) {
+  NSTS_INLINE step_result step_with(state_type& x, double h, workspace& w) {
     step_result r;
     w.next.t = x.t + h;
     w.P = P_;  // the warm start of the LCP
@@ -172,30 +190,37 @@ class moreau_jean {
     } else {
       step_nonlinear(x, h, w, r);
     }
-    if (!r.ok() || !(w.next.q.allFinite() && w.next.v.allFinite())) {
+    if (!r.ok() || !detail::all_finite(w.next)) {
       // The LTI step checks x.q and x.v here, off the hot path: a non-finite coefficient of
       // either makes q_{k+1} non-finite (it is q_k + h((1−θ)v_k + θv_{k+1}), and v_{k+1}
       // holds v_k, or B v_k with every entry touched, 0·∞ being NaN) or makes the LCP fail.
-      // The input is therefore reported as before, by the exception, and x is untouched.
-      if constexpr (Model::is_lti) {
-        if constexpr (fixed_sizes) {
-          // On a copy: x's address reaching this out-of-line path would keep x in memory in
-          // the caller's loop (its q and v would round-trip through the stack every step).
-          const state_type copy = x;
-          check_step_input(copy, h);
-        } else {
-          check_step_input(x, h);
-        }
+      // Likewise x.t when the force does not read it: t_{k+1} = t_k + h is non-finite with
+      // it (h is finite). The input is therefore reported as before, by the exception, and x
+      // is untouched; a finite input whose result overflows is reported as non_finite.
+      if constexpr (fixed_sizes) {
+        // On a copy: x's address reaching this out-of-line path would keep x in memory in the
+        // caller's loop (its q and v would round-trip through the stack every step).
+        const state_type copy = x;
+        r.status = failure_status(copy, h, r.status);
+      } else {
+        r.status = failure_status(x, h, r.status);
       }
-      if (r.ok()) r.status = step_status::non_finite;
+      return r;
     }
-    if (r.ok()) {
-      x.t = w.next.t;
-      detail::commit(x.q, w.next.q);
-      detail::commit(x.v, w.next.v);
-      detail::commit(P_, w.P);
-    }
+    x.t = w.next.t;
+    detail::commit(x.q, w.next.q);
+    detail::commit(x.v, w.next.v);
+    detail::commit(P_, w.P);
     return r;
+  }
+
+  // A step that failed (status s) or whose result is not finite (s = success): throws for a
+  // non-finite input of the LTI step (see step_with), else returns the status to report. (It
+  // takes and returns the status, not the step_result: r's address reaching an out-of-line
+  // call would keep r in memory in the caller's loop.)
+  NSTS_COLD step_status failure_status(const state_type& x, double h, step_status s) const {
+    if constexpr (Model::is_lti) check_step_input(x, h);
+    return s == step_status::success ? step_status::non_finite : s;
   }
 
   // ---- LTI fast path ------------------------------------------------------------------------
@@ -204,6 +229,16 @@ class moreau_jean {
   static constexpr bool lti_mhat_is_m = !lti_has_C && !lti_has_K;
   static constexpr bool lti_constant_load =
       Model::is_lti && detail::force_load_is_constant<force_type>();
+  // The LTI step reads t only through a time-dependent load: otherwise a non-finite t is
+  // detected through t_{k+1} in the result test (see step_with), not by a test of its own.
+  static constexpr bool lti_reads_t() {
+    if constexpr (Model::is_lti) {
+      return force_type::has_load && !lti_constant_load;
+    } else {
+      return true;
+    }
+  }
+  static constexpr bool lti_t_checked_through_result = Model::is_lti && !lti_reads_t();
   // Sparse constraints (many contacts): sparse M⁻¹H and W, LCP on the active set in place.
   static constexpr bool sparse = detail::is_sparse_constraints<typename Model::constraints_type>();
   static_assert(!sparse || (Model::is_lti && lti_mhat_is_m &&
@@ -227,8 +262,10 @@ class moreau_jean {
   // The LTI operators for step size h, recomputed only when h changes (an adaptive driver
   // changes it at almost every step: every product and solve here writes into kept storage, so
   // with run-time sizes a new h allocates nothing once the operators have their shapes).
-  void prepare_lti(double h, const vector_type& q) {
-    if (h == cached_h_) return;
+  NSTS_INLINE void prepare_lti(double h, const vector_type& q) {
+    if (!(h == cached_h_)) compute_lti(h, q);
+  }
+  NSTS_NOINLINE void compute_lti(double h, const vector_type& q) {
     const auto& H = model_.constraints().jacobian();
     if constexpr (sparse) {
       // W = Hᵀ M⁻¹ H does not depend on h here (M̂ = M): assembled on the first step only.
@@ -293,7 +330,7 @@ class moreau_jean {
     }
   }
 
-  void step_lti(const state_type& x, double h, workspace& w, step_result& r) {
+  NSTS_INLINE void step_lti(const state_type& x, double h, workspace& w, step_result& r) {
     prepare_lti(h, x.q);
     const auto& H = model_.constraints().jacobian();
     const auto& rho = model_.impact_law().restitution();
@@ -336,8 +373,8 @@ class moreau_jean {
   // The step's LCP on the active contacts: extracted dense sub-problem, or in place on the
   // sparse W with the backend's solve_active (no extraction, O(nnz) per sweep).
   template <class MatW, class Mask>
-  bool solve_lcp(const MatW& W, const contact_vector& b, const Mask& active, contact_vector& P,
-                 workspace& w, step_result& r) const {
+  NSTS_INLINE bool solve_lcp(const MatW& W, const contact_vector& b, const Mask& active,
+                             contact_vector& P, workspace& w, step_result& r) const {
     if constexpr (sparse) {
       static_cast<void>(w);  // no extraction: the backend works in place
       r.active_contacts = static_cast<int>(active.count());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nsts/core/compiler.hpp>
 #include <nsts/lcp/lcp_result.hpp>
 
 namespace nsts {
@@ -23,7 +24,7 @@ struct scalar_lcp {
 
   /// Solves `w = W z + q, 0 ≤ z ⊥ w ≥ 0`; `z` is resized to 1 and overwritten.
   template <class MatW, class VecQ, class VecZ>
-  lcp_report solve(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
+  NSTS_INLINE lcp_report solve(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
                    Eigen::MatrixBase<VecZ>& z) const {
     lcp_report rep;
     if (q.size() != 1 || W.rows() != 1 || W.cols() != 1) {
@@ -56,7 +57,7 @@ struct scalar_lcp {
  private:
   // lcp_residual(W, q, z).scaled for n = 1, written out (the generic one is a loop over
   // bounded vectors, not inlined: a fifth of a 1-DOF Moreau–Jean step).
-  static double residual(double W, double q, double z) noexcept {
+  NSTS_INLINE static double residual(double W, double q, double z) noexcept {
     constexpr double inf = std::numeric_limits<double>::infinity();
     const double w = W * z + q;
     const double r = std::abs(std::min(z, w));

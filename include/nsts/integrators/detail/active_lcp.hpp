@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <nsts/core/compiler.hpp>
 #include <nsts/core/status.hpp>
 #include <nsts/core/types.hpp>
 #include <nsts/lcp/lcp_result.hpp>
@@ -36,9 +37,9 @@ struct active_lcp_workspace {
 /// then unspecified: callers discard it). `ws` holds the extraction (see active_lcp_workspace).
 /// @tparam MaxActive compile-time bound on |A| (no heap when fixed).
 template <int MaxActive, class Backend, class MatW, class VecB, class Mask, class VecZ>
-bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, const Mask& active,
-                      VecZ& z, work_counters& work, int& active_count,
-                      active_lcp_workspace<MaxActive>& ws) {
+NSTS_INLINE bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b,
+                                  const Mask& active, VecZ& z, work_counters& work,
+                                  int& active_count, active_lcp_workspace<MaxActive>& ws) {
   if constexpr (VecB::SizeAtCompileTime == 1) {
     // One contact: no index list, no extraction (the whole call inlines into a 1-DOF step).
     active_count = active(0) ? 1 : 0;
@@ -48,7 +49,10 @@ bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, cons
     }
     const Eigen::Matrix<double, 1, 1> W1(W(0, 0)), b1(b(0));
     Eigen::Matrix<double, 1, 1> z1(z(0));
-    const lcp_report rep = backend.solve(W1, b1, z1);
+    // (Not const: the backend's result is written into it in place, and GCC keeps a const
+    // object written that way in memory — its scalar replacement refuses stores to a
+    // read-only object.)
+    lcp_report rep = backend.solve(W1, b1, z1);
     ++work.lcp_solves;
     work.lcp_iterations += rep.iterations;
     if (!rep.ok()) return false;
@@ -99,8 +103,9 @@ bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, cons
 
 /// solve_active_lcp with a workspace of its own (run-time bounds allocate on every call).
 template <int MaxActive, class Backend, class MatW, class VecB, class Mask, class VecZ>
-bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b, const Mask& active,
-                      VecZ& z, work_counters& work, int& active_count) {
+NSTS_INLINE bool solve_active_lcp(const Backend& backend, const MatW& W, const VecB& b,
+                                  const Mask& active, VecZ& z, work_counters& work,
+                                  int& active_count) {
   active_lcp_workspace<MaxActive> ws;
   return solve_active_lcp<MaxActive>(backend, W, b, active, z, work, active_count, ws);
 }
