@@ -20,7 +20,8 @@
 // of tests/perf/perf_scenes.hpp (plain doubles, the same arithmetic; tests/perf checks that
 // both give the same trajectory to round-off). The target: nsts within 1.2× of the hand loop.
 // overhead/nsts_status_only: the same nsts loop testing only the status, not summing the
-// counters (the hand loop counts nothing).
+// counters (the hand loop counts nothing). overhead/paired/<scene>/theta=<θ>: the status-only
+// loop and the hand loop in turn, their ratio taken within each pair (see register_paired).
 //
 // sizes/<scene>/<variant>: the same trajectories (and three independent balls, 3 DOF and 3
 // contacts, h = 1/512 over [0, 4]) with fixed sizes, with nsts::dynamic sizes and their default
@@ -30,10 +31,14 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "perf_scenes.hpp"
 
@@ -172,38 +177,65 @@ void register_scene(const std::string& scene, const Model& model, const nsts::st
 
 constexpr int trajectory_steps = 2048;
 
-// `sum_work`: add every step's counters up, as integrate_const does (overhead/nsts), or only
-// test the status (overhead/nsts_status_only: the counters the loop never reads are not
-// computed — what the abstraction costs when they are not wanted).
+// One trajectory of `trajectory_steps` Moreau–Jean steps from x0 (false, with the error
+// reported to `st`, when a step fails). `Sum`: add every step's counters up into `work`, as
+// integrate_const does (overhead/nsts), or only test the status (overhead/nsts_status_only:
+// the counters the loop never reads are not computed — what the abstraction costs when they
+// are not wanted).
+template <bool Sum, class Stepper>
+bool nsts_trajectory(Stepper& mj, const nsts::state<1>& x0, double h, nsts::work_counters& work,
+                     benchmark::State& st) {
+  nsts::state<1> x = x0;
+  // The values, as the hand loop's DoNotOptimize(y): DoNotOptimize(x.q.data()) escapes x's
+  // storage to an asm with a memory clobber, after which GCC keeps x in memory across every
+  // step (any call in the loop, the step's cold throws, might read it).
+  benchmark::DoNotOptimize(x.q(0));
+  benchmark::DoNotOptimize(x.v(0));
+  // The trajectory's counters in a local (registers), added to the total after it, as
+  // integrate_const's result: `work` itself is read outside the loop (report_work), and summed
+  // into directly it would be a read-modify-write of memory at every step.
+  nsts::work_counters trajectory_work;
+  for (int k = 0; k < trajectory_steps; ++k) {
+    const nsts::step_result r = mj.step(x, h);
+    if (!r.ok()) {
+      st.SkipWithError(nsts::to_string(r.status));
+      return false;
+    }
+    if constexpr (Sum) trajectory_work += r.work;
+  }
+  work += trajectory_work;
+  benchmark::DoNotOptimize(x.q(0));
+  benchmark::DoNotOptimize(x.v(0));
+  return true;
+}
+
+// The same trajectory by the hand-written loop.
+template <class Hand>
+void hand_trajectory(Hand& hand, const nsts::state<1>& x0, double h) {
+  nsts_perf::hand_state y{x0.t, x0.q(0), x0.v(0)};
+  benchmark::DoNotOptimize(y);
+  for (int k = 0; k < trajectory_steps; ++k) hand.step(y, h);
+  benchmark::DoNotOptimize(y);
+}
+
+std::string overhead_suffix(const std::string& scene, double theta) {
+  return "/" + scene + "/theta=" + (theta == 0.5 ? "0.5" : "1");
+}
+
 template <class Model>
 void register_overhead(const std::string& scene, const Model& model, const nsts::state<1>& x0,
                        double h, double theta, bool sum_work) {
-  const std::string suffix = "/" + scene + "/theta=" + (theta == 0.5 ? "0.5" : "1");
   const std::string name = sum_work ? "overhead/nsts" : "overhead/nsts_status_only";
-  benchmark::RegisterBenchmark((name + suffix).c_str(), [=](benchmark::State& st) {
+  benchmark::RegisterBenchmark((name + overhead_suffix(scene, theta)).c_str(),
+                               [=](benchmark::State& st) {
     nsts::moreau_jean<Model> mj(model, {theta, 0.5});
     nsts::work_counters work;
     long steps = 0;
     // (the choice made at compile time, outside the timed loop)
     const auto run = [&](auto sum) {
       for (auto _ : st) {
-        nsts::state<1> x = x0;
-        // The values, as the hand loop's DoNotOptimize(y): DoNotOptimize(x.q.data()) escapes
-        // x's storage to an asm with a memory clobber, after which GCC keeps x in memory
-        // across every step (any call in the loop, the step's cold throws, might read it).
-        benchmark::DoNotOptimize(x.q(0));
-        benchmark::DoNotOptimize(x.v(0));
-        for (int k = 0; k < trajectory_steps; ++k) {
-          const nsts::step_result r = mj.step(x, h);
-          if (!r.ok()) {
-            st.SkipWithError(nsts::to_string(r.status));
-            return;
-          }
-          if constexpr (decltype(sum)::value) work += r.work;
-        }
+        if (!nsts_trajectory<decltype(sum)::value>(mj, x0, h, work, st)) return;
         steps += trajectory_steps;
-        benchmark::DoNotOptimize(x.q(0));
-        benchmark::DoNotOptimize(x.v(0));
         benchmark::ClobberMemory();
       }
     };
@@ -219,20 +251,60 @@ void register_overhead(const std::string& scene, const Model& model, const nsts:
 template <class Hand>
 void register_hand(const std::string& scene, Hand hand, const nsts::state<1>& x0, double h,
                    double theta) {
-  const std::string suffix = "/" + scene + "/theta=" + (theta == 0.5 ? "0.5" : "1");
   benchmark::RegisterBenchmark(
-      ("overhead/hand" + suffix).c_str(), [=](benchmark::State& st) mutable {
+      ("overhead/hand" + overhead_suffix(scene, theta)).c_str(),
+      [=](benchmark::State& st) mutable {
         long steps = 0;
         for (auto _ : st) {
-          nsts_perf::hand_state y{x0.t, x0.q(0), x0.v(0)};
-          benchmark::DoNotOptimize(y);
-          for (int k = 0; k < trajectory_steps; ++k) hand.step(y, h);
+          hand_trajectory(hand, x0, h);
           steps += trajectory_steps;
-          benchmark::DoNotOptimize(y);
           benchmark::ClobberMemory();
         }
         st.counters["time_per_step"] = benchmark::Counter(
             static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+      });
+}
+
+// overhead/paired: one nsts trajectory (status only) and one hand trajectory in turn, each
+// timed with steady_clock. Counters: the medians over the pairs of each one's ns per step and
+// of the ratio nsts / hand within a pair, with its 10 % and 90 % quantiles. (The machines this
+// was measured on drift between speed modes that last seconds and slow the two loops by
+// different factors: a ratio of two benchmarks' medians taken seconds apart mixes modes, a
+// ratio within a pair does not.) The benchmark's own time is the pair's.
+template <class Model, class Hand>
+void register_paired(const std::string& scene, const Model& model, Hand hand,
+                     const nsts::state<1>& x0, double h, double theta) {
+  benchmark::RegisterBenchmark(
+      ("overhead/paired" + overhead_suffix(scene, theta)).c_str(),
+      [=](benchmark::State& st) mutable {
+        using clock = std::chrono::steady_clock;
+        nsts::moreau_jean<Model> mj(model, {theta, 0.5});
+        nsts::work_counters work;
+        std::vector<double> t_nsts, t_hand, ratio;
+        for (auto _ : st) {
+          const auto t0 = clock::now();
+          if (!nsts_trajectory<false>(mj, x0, h, work, st)) return;
+          const auto t1 = clock::now();
+          hand_trajectory(hand, x0, h);
+          const auto t2 = clock::now();
+          benchmark::ClobberMemory();
+          const double a = std::chrono::duration<double, std::nano>(t1 - t0).count();
+          const double b = std::chrono::duration<double, std::nano>(t2 - t1).count();
+          t_nsts.push_back(a / trajectory_steps);
+          t_hand.push_back(b / trajectory_steps);
+          ratio.push_back(a / b);
+        }
+        const auto quantile = [](std::vector<double>& v, double f) {
+          const auto k = static_cast<std::ptrdiff_t>(f * static_cast<double>(v.size() - 1));
+          std::nth_element(v.begin(), v.begin() + k, v.end());
+          return v[static_cast<std::size_t>(k)];
+        };
+        if (ratio.empty()) return;
+        st.counters["nsts_ns_per_step"] = quantile(t_nsts, 0.5);
+        st.counters["hand_ns_per_step"] = quantile(t_hand, 0.5);
+        st.counters["ratio"] = quantile(ratio, 0.5);
+        st.counters["ratio_q10"] = quantile(ratio, 0.1);
+        st.counters["ratio_q90"] = quantile(ratio, 0.9);
       });
 }
 
@@ -290,6 +362,11 @@ void register_all() {
                   sc::bouncing_ball_initial_state(bp), h_ball, theta);
     register_hand("oscillator", nsts_perf::make_hand_oscillator(op, theta, 0.5),
                   sc::linear_oscillator_initial_state(op), h_osc, theta);
+    register_paired("ball", sc::make_bouncing_ball(bp), nsts_perf::make_hand_ball(bp, theta, 0.5),
+                    sc::bouncing_ball_initial_state(bp), h_ball, theta);
+    register_paired("oscillator", sc::make_linear_oscillator(op),
+                    nsts_perf::make_hand_oscillator(op, theta, 0.5),
+                    sc::linear_oscillator_initial_state(op), h_osc, theta);
   }
 
   using ball_d = nsts_perf::dynamic_ball_model;
