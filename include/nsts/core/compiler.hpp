@@ -17,7 +17,7 @@
 #define NSTS_NOINLINE __attribute__((noinline))
 /// Always inlined: the hot path of a step (the step, its LTI part, the LCP call on the active
 /// contacts). GCC's size estimate alone leaves them out of line in some translation units and
-/// not in others (measured: the same 1-DOF loop at 4.5 ns or 14–40 ns per step, by what else
+/// not in others (measured: the same 1-DOF loop at 5–7 ns or 9–14 ns per step, by what else
 /// the file contains); out of line, the state, the impulses and the counters go through memory.
 #define NSTS_INLINE inline __attribute__((always_inline))
 #else

@@ -56,7 +56,6 @@ inline std::string format_value(double value) {
                          "] = " + format_value(value) + ": must be finite");
 }
 
-
 /// Throws nsts::invalid_argument "<parameter> = <value>: <requirement>" unless `ok`.
 inline void require(bool ok, const char* parameter, double value, const char* requirement) {
   if (!ok) throw_requirement(parameter, value, requirement);

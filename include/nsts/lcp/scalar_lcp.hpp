@@ -24,8 +24,9 @@ struct scalar_lcp {
 
   /// Solves `w = W z + q, 0 ≤ z ⊥ w ≥ 0`; `z` is resized to 1 and overwritten.
   template <class MatW, class VecQ, class VecZ>
-  NSTS_INLINE lcp_report solve(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
-                   Eigen::MatrixBase<VecZ>& z) const {
+  NSTS_INLINE lcp_report solve(const Eigen::MatrixBase<MatW>& W,
+                               const Eigen::MatrixBase<VecQ>& q,
+                               Eigen::MatrixBase<VecZ>& z) const {
     lcp_report rep;
     if (q.size() != 1 || W.rows() != 1 || W.cols() != 1) {
       rep.status = lcp_status::not_applicable;
