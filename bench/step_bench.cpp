@@ -182,7 +182,8 @@ constexpr int trajectory_steps = 2048;
 // integrate_const does (overhead/nsts), or only test the status (overhead/nsts_status_only:
 // the counters the loop never reads are not computed — what the abstraction costs when they
 // are not wanted).
-template <bool Sum, class Stepper>
+// `StepN`: the whole trajectory by one call of moreau_jean::step_n (overhead/paired_step_n).
+template <bool Sum, bool StepN = false, class Stepper>
 bool nsts_trajectory(Stepper& mj, const nsts::state<1>& x0, double h, nsts::work_counters& work,
                      benchmark::State& st) {
   nsts::state<1> x = x0;
@@ -194,6 +195,17 @@ bool nsts_trajectory(Stepper& mj, const nsts::state<1>& x0, double h, nsts::work
   // The trajectory's counters in a local (registers), added to the total after it, as
   // integrate_const's result: `work` itself is read outside the loop (report_work), and summed
   // into directly it would be a read-modify-write of memory at every step.
+  if constexpr (StepN) {
+    const nsts::integrate_result res = mj.step_n(x, h, trajectory_steps);
+    if (!res.ok()) {
+      st.SkipWithError(nsts::to_string(res.status));
+      return false;
+    }
+    if constexpr (Sum) work += res.work;
+    benchmark::DoNotOptimize(x.q(0));
+    benchmark::DoNotOptimize(x.v(0));
+    return true;
+  }
   nsts::work_counters trajectory_work;
   for (int k = 0; k < trajectory_steps; ++k) {
     const nsts::step_result r = mj.step(x, h);
@@ -209,12 +221,17 @@ bool nsts_trajectory(Stepper& mj, const nsts::state<1>& x0, double h, nsts::work
   return true;
 }
 
-// The same trajectory by the hand-written loop.
-template <class Hand>
+// The same trajectory by the hand-written loop; `Run`: by its one-loop counterpart of step_n
+// (nsts_perf::hand_run).
+template <bool Run = false, class Hand>
 void hand_trajectory(Hand& hand, const nsts::state<1>& x0, double h) {
   nsts_perf::hand_state y{x0.t, x0.q(0), x0.v(0)};
   benchmark::DoNotOptimize(y);
-  for (int k = 0; k < trajectory_steps; ++k) hand.step(y, h);
+  if constexpr (Run) {
+    nsts_perf::hand_run(hand, y, h, trajectory_steps);
+  } else {
+    for (int k = 0; k < trajectory_steps; ++k) hand.step(y, h);
+  }
   benchmark::DoNotOptimize(y);
 }
 
@@ -271,11 +288,15 @@ void register_hand(const std::string& scene, Hand hand, const nsts::state<1>& x0
 // was measured on drift between speed modes that last seconds and slow the two loops by
 // different factors: a ratio of two benchmarks' medians taken seconds apart mixes modes, a
 // ratio within a pair does not.) The benchmark's own time is the pair's.
-template <class Model, class Hand>
+// overhead/paired_step_n: the same with the nsts trajectory taken by one step_n call and the
+// hand trajectory by its one-loop counterpart (nsts_perf::hand_run).
+template <bool StepN, class Model, class Hand>
 void register_paired(const std::string& scene, const Model& model, Hand hand,
                      const nsts::state<1>& x0, double h, double theta) {
   benchmark::RegisterBenchmark(
-      ("overhead/paired" + overhead_suffix(scene, theta)).c_str(),
+      (std::string(StepN ? "overhead/paired_step_n" : "overhead/paired") +
+       overhead_suffix(scene, theta))
+          .c_str(),
       [=](benchmark::State& st) mutable {
         using clock = std::chrono::steady_clock;
         nsts::moreau_jean<Model> mj(model, {theta, 0.5});
@@ -283,9 +304,9 @@ void register_paired(const std::string& scene, const Model& model, Hand hand,
         std::vector<double> t_nsts, t_hand, ratio;
         for (auto _ : st) {
           const auto t0 = clock::now();
-          if (!nsts_trajectory<false>(mj, x0, h, work, st)) return;
+          if (!nsts_trajectory<false, StepN>(mj, x0, h, work, st)) return;
           const auto t1 = clock::now();
-          hand_trajectory(hand, x0, h);
+          hand_trajectory<StepN>(hand, x0, h);
           const auto t2 = clock::now();
           benchmark::ClobberMemory();
           const double a = std::chrono::duration<double, std::nano>(t1 - t0).count();
@@ -362,11 +383,17 @@ void register_all() {
                   sc::bouncing_ball_initial_state(bp), h_ball, theta);
     register_hand("oscillator", nsts_perf::make_hand_oscillator(op, theta, 0.5),
                   sc::linear_oscillator_initial_state(op), h_osc, theta);
-    register_paired("ball", sc::make_bouncing_ball(bp), nsts_perf::make_hand_ball(bp, theta, 0.5),
-                    sc::bouncing_ball_initial_state(bp), h_ball, theta);
-    register_paired("oscillator", sc::make_linear_oscillator(op),
-                    nsts_perf::make_hand_oscillator(op, theta, 0.5),
-                    sc::linear_oscillator_initial_state(op), h_osc, theta);
+    const auto paired = [&](auto step_n) {
+      constexpr bool StepN = decltype(step_n)::value;
+      register_paired<StepN>("ball", sc::make_bouncing_ball(bp),
+                             nsts_perf::make_hand_ball(bp, theta, 0.5),
+                             sc::bouncing_ball_initial_state(bp), h_ball, theta);
+      register_paired<StepN>("oscillator", sc::make_linear_oscillator(op),
+                             nsts_perf::make_hand_oscillator(op, theta, 0.5),
+                             sc::linear_oscillator_initial_state(op), h_osc, theta);
+    };
+    paired(std::false_type{});
+    paired(std::true_type{});
   }
 
   using ball_d = nsts_perf::dynamic_ball_model;

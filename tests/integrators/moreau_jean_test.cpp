@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <nsts/nsts.hpp>
 #include <string>
@@ -192,6 +193,115 @@ TEST(MoreauJean, LcpFailureLeavesStateUntouched) {
   EXPECT_EQ(res.status, nsts::step_status::lcp_failed);
   EXPECT_EQ(res.steps, 0);
   EXPECT_EQ(res.t, 1.5);
+}
+
+// ---- step_n: n steps in one call --------------------------------------------------------------
+
+// Against n calls of step() (nsts_test::expect_step_n_equals_steps), for both θ: the ball over
+// [0, 4] (bounces, the accumulation at 3, rest on the ground), the free and the loaded
+// oscillator (impacts; pressed on the wall), the rod (two coupled contacts, enumerative LCP),
+// the pendulum against its wall (nonlinear: the step-by-step path), each with impacts on the
+// way.
+TEST(MoreauJeanStepN, EqualsRepeatedStepsBitwise) {
+  namespace sc = nsts::scenes;
+  const auto check = [](const auto& model, const auto& x0, double h, long n, long min_lcp,
+                        const char* name) {
+    using model_t = std::decay_t<decltype(model)>;
+    for (double theta : {0.5, 1.0}) {
+      SCOPED_TRACE(std::string(name) + ", theta " + std::to_string(theta));
+      nsts::moreau_jean<model_t> a(model, {theta, 0.5}), b(model, {theta, 0.5});
+      const auto r = nsts_test::expect_step_n_equals_steps(a, b, x0, h, n);
+      EXPECT_TRUE(r.ok());
+      EXPECT_EQ(r.steps, n);
+      EXPECT_GE(r.work.lcp_solves, min_lcp) << "the run must go through contact";
+    }
+  };
+  sc::linear_oscillator_parameters loaded;
+  loaded.f = -1.0;
+  check(sc::make_bouncing_ball(), sc::bouncing_ball_initial_state(), 1.0 / 512, 2048, 500,
+        "ball");
+  check(sc::make_linear_oscillator(), sc::linear_oscillator_initial_state(), 1.0 / 256, 2048, 3,
+        "oscillator");
+  check(sc::make_linear_oscillator(loaded), sc::linear_oscillator_initial_state(loaded),
+        1.0 / 256, 4096, 100, "loaded oscillator");
+  check(nsts_test::make_rod(vector<2>(-2.0, 0.3), vector<2>(0.5, 0.5)),
+        state<2>{0.0, vector<2>(0.5, 0.1), vector<2>::Zero()}, 1e-3, 3000, 100, "rod");
+  check(sc::make_pendulum_wall(), sc::pendulum_wall_initial_state(), 1e-2, 500, 3, "pendulum");
+}
+
+TEST(MoreauJeanStepN, StopsAtTheFailingStepWithTheLastGoodState) {
+  // A numerical failure (q overflows at the fourth step: 0.3, 0.6, 0.9, 1.2 × DBL_MAX) and an
+  // LCP failure (at the first contact, some steps in): step_n stops where the step-by-step loop
+  // does, with its state, impulses and counters.
+  const double big = std::numeric_limits<double>::max();
+  {
+    nsts::moreau_jean<nsts::scenes::bouncing_ball_model> a(nsts::scenes::make_bouncing_ball()),
+        b(nsts::scenes::make_bouncing_ball());
+    const state<1> x0{0.0, vector<1>(0.0), vector<1>(0.3 * big)};
+    const auto r = nsts_test::expect_step_n_equals_steps(a, b, x0, 1.0, 10);
+    EXPECT_EQ(r.status, nsts::step_status::non_finite);
+    EXPECT_EQ(r.steps, 3);
+  }
+  {
+    nsts::moreau_jean<nsts::scenes::linear_oscillator_model, failing_backend> a(
+        oscillator(1, 0, 1, 0, 0.5)),
+        b(oscillator(1, 0, 1, 0, 0.5));
+    const state<1> x0{1.5, vector<1>(0.05), vector<1>(-1.0)};
+    const auto r = nsts_test::expect_step_n_equals_steps(a, b, x0, 0.01, 100);
+    EXPECT_EQ(r.status, nsts::step_status::lcp_failed);
+    EXPECT_GE(r.steps, 3);
+    EXPECT_LT(r.steps, 10);
+  }
+}
+
+TEST(MoreauJeanStepN, RejectsBadInputBeforeAnyStep) {
+  // n < 0, h ≤ 0 or non-finite, a non-finite t, q or v: nsts::invalid_argument naming it, the
+  // state untouched, the stepper too (its next call gives a fresh stepper's bits). n = 0: a
+  // successful call that does nothing.
+  const auto model = oscillator(1, 0.1, 1, -0.5, 0.5);
+  using mj_t = nsts::moreau_jean<nsts::scenes::linear_oscillator_model>;
+  const state<1> good{0.25, vector<1>(0.01), vector<1>(-1.0)};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // Both steppers past their first steps (the LTI operators cached for h = 0.01).
+  mj_t mj(model), ref(model);
+  state<1> xm = good, xr = good;
+  ASSERT_TRUE(mj.step_n(xm, 0.01, 4).ok());
+  ASSERT_TRUE(ref.step_n(xr, 0.01, 4).ok());
+  struct bad_case {
+    state<1> x;
+    double h;
+    long n;
+    const char* needle;
+  };
+  const bad_case cases[] = {
+      {good, 0.01, -1, "n = -1"},
+      {good, 0.0, 4, "h = 0"},
+      {good, -0.01, 4, "h = -0.01"},
+      {good, nan, 4, "h = nan"},
+      {good, inf, 0, "h = inf"},
+      {state<1>{nan, vector<1>(0.01), vector<1>(-1.0)}, 0.01, 4, "t = "},
+      {state<1>{inf, vector<1>(0.01), vector<1>(-1.0)}, 0.01, 0, "t = "},
+      {state<1>{0.25, vector<1>(-inf), vector<1>(-1.0)}, 0.01, 4, "q[0]"},
+      {state<1>{0.25, vector<1>(0.01), vector<1>(nan)}, 0.01, 4, "v[0]"},
+  };
+  for (const auto& c : cases) {
+    state<1> x = c.x;
+    expect_invalid([&] { mj.step_n(x, c.h, c.n); }, c.needle);
+    EXPECT_TRUE(nsts_test::same_bits(x, c.x)) << c.needle;
+  }
+  state<1> x = good;
+  const auto r0 = mj.step_n(x, 0.01, 0);
+  EXPECT_TRUE(r0.ok());
+  EXPECT_EQ(r0.steps, 0);
+  EXPECT_EQ(r0.t, good.t);
+  EXPECT_TRUE(nsts_test::same_bits(x, good));
+  // The stepper saw none of it: the same steps as the reference from here on.
+  const auto rm = mj.step_n(xm, 0.01, 50);
+  const auto rr = ref.step_n(xr, 0.01, 50);
+  EXPECT_TRUE(rm.ok() && rr.ok());
+  EXPECT_TRUE(nsts_test::same_bits(xm, xr));
+  EXPECT_TRUE(nsts_test::same_bits_vector(mj.impulse(), ref.impulse()));
 }
 
 TEST(MoreauJean, RejectsBadParametersNamingThem) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include <nsts/nsts.hpp>
 
 #include "nsts_test_support.hpp"
@@ -47,6 +49,27 @@ nsts::trajectory<N> run(const Model& model, double theta) {
   EXPECT_TRUE(res.ok());
   EXPECT_GT(res.work.lcp_solves, 10);
   return traj;
+}
+
+// step_n against n calls of step() (nsts_test::expect_step_n_equals_steps): the chain with
+// fixed sizes (the loop in registers) and with run-time sizes (the loop of steps).
+TEST(Sizes, StepNEqualsRepeatedStepsForFixedAndDynamicChains) {
+  const auto check = [](const auto& model, auto x) {
+    using model_t = std::decay_t<decltype(model)>;
+    x.q.resize(3);
+    x.v.resize(3);
+    x.q << 0.5, 0.8, 1.2;
+    x.v << 0.0, -1.0, 0.5;
+    for (double theta : {0.5, 1.0}) {
+      SCOPED_TRACE(theta);
+      nsts::moreau_jean<model_t> a(model, {theta, 0.5}), b(model, {theta, 0.5});
+      const auto r = nsts_test::expect_step_n_equals_steps(a, b, x, 1.0 / 128, 512);
+      EXPECT_TRUE(r.ok());
+      EXPECT_GT(r.work.lcp_solves, 10);
+    }
+  };
+  check(chain_model<3, 2>(), nsts::state<3>{});
+  check(chain_model<dynamic, dynamic>(), nsts::state<dynamic>{});
 }
 
 TEST(Sizes, FixedAndDynamicChainAgree) {

@@ -209,6 +209,33 @@ TEST(NoAllocation, MoreauJeanFixedSizes) {
   });
 }
 
+// The whole run by one step_n call (its loop on local copies), under the counters and Eigen's
+// guard.
+TEST(NoAllocation, MoreauJeanStepNFixedSizes) {
+  scene_runs::each([](const auto& model, const auto& x0, double h, long steps, const char* name) {
+    using model_t = std::decay_t<decltype(model)>;
+    SCOPED_TRACE(name);
+    nsts::moreau_jean<model_t> mj(model);
+    auto x = x0;
+    const long n0 = g_operator_new, m0 = g_malloc;
+    nsts::integrate_result r;
+    bool fired = false;
+    Eigen::internal::set_is_malloc_allowed(false);
+    try {
+      r = mj.step_n(x, h, steps);
+    } catch (const std::logic_error&) {
+      fired = true;
+    }
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_FALSE(fired) << "Eigen's no-malloc guard";
+    EXPECT_EQ(g_operator_new - n0, 0);
+    EXPECT_EQ(g_malloc - m0, 0);
+    EXPECT_TRUE(r.ok());
+    EXPECT_EQ(r.steps, steps);
+    EXPECT_GE(r.work.lcp_solves, 3) << "the run must go through contact";
+  });
+}
+
 TEST(NoAllocation, MoreauJeanProjectedFixedSizes) {
   scene_runs::each([](const auto& model, const auto& x0, double h, long steps, const char* name) {
     using model_t = std::decay_t<decltype(model)>;

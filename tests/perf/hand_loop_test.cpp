@@ -22,6 +22,7 @@ struct comparison {
 template <class Model, class Hand>
 comparison compare(const Model& model, Hand hand, const nsts::state<1>& x0, double theta,
                    double gamma, double h, int steps) {
+  const Hand hand_n = hand;  // (before its first step: hand_run gets it unprepared)
   nsts::moreau_jean<Model> mj(model, {theta, gamma});
   nsts::state<1> x = x0;
   nsts_perf::hand_state y{x0.t, x0.q(0), x0.v(0)};
@@ -39,6 +40,16 @@ comparison compare(const Model& model, Hand hand, const nsts::state<1>& x0, doub
     c.max_dq = std::max(c.max_dq, std::abs(x.q(0) - y.q));
     c.max_dv = std::max(c.max_dv, std::abs(x.v(0) - y.v));
     EXPECT_EQ(x.t, y.t);
+  }
+  // The one-call loops of overhead/paired_step_n end where the step-by-step ones do.
+  if (c.ok) {
+    nsts::moreau_jean<Model> mj_n(model, {theta, gamma});
+    nsts::state<1> xn = x0;
+    nsts_perf::hand_state yn{x0.t, x0.q(0), x0.v(0)};
+    EXPECT_TRUE(mj_n.step_n(xn, h, steps).ok());
+    nsts_perf::hand_run(hand_n, yn, h, steps);
+    EXPECT_TRUE(xn.t == x.t && xn.q(0) == x.q(0) && xn.v(0) == x.v(0));
+    EXPECT_TRUE(yn.t == y.t && yn.q == y.q && yn.v == y.v);
   }
   return c;
 }

@@ -112,14 +112,15 @@ struct hand_state {
   double t, q, v;
 };
 
-/// The ball: mass m, constant force f, wall q ≥ 0, restitution ρ; M̂ = m, W = 1/m, and the
-/// free velocity's constant a = h f / m computed once per step size (as nsts does).
+/// The ball: mass m, constant force f, wall q ≥ 0, restitution ρ; M̂ = m, W = M⁻¹ = 1/m, and
+/// the free velocity's constant a = h f / m computed once per step size (as nsts does).
 struct hand_ball {
   double m, f, rho, theta, gamma;
-  double cached_h = -1.0, a = 0.0;
+  double cached_h = -1.0, minv = 1.0, a = 0.0;
 
   void prepare(double h) {
     if (h == cached_h) return;
+    minv = 1.0 / m;
     a = h * (f / m);
     cached_h = h;
   }
@@ -130,8 +131,8 @@ struct hand_ball {
     double v_next = v_free;
     if (x.q + (h * gamma) * x.v <= 0.0) {
       const double b = v_free + rho * x.v;
-      const double P = b >= 0.0 ? 0.0 : -b / (1.0 / m);  // W = 1/m
-      v_next += P / m;
+      const double P = b >= 0.0 ? 0.0 : -b / minv;  // W = 1/m
+      v_next += minv * P;
     }
     x.q += h * ((1.0 - theta) * x.v + theta * v_next);
     x.v = v_next;
@@ -171,6 +172,16 @@ struct hand_oscillator {
     x.t += h;
   }
 };
+
+/// `n` steps of `hand` from x in one loop on local copies of the state and of the constants:
+/// the hand-written counterpart of moreau_jean::step_n (the same arithmetic as n calls of
+/// hand.step, with nothing reloaded from or stored to memory between steps).
+template <class Hand>
+void hand_run(Hand hand, hand_state& x, double h, long n) {
+  hand_state y = x;
+  for (long k = 0; k < n; ++k) hand.step(y, h);
+  x = y;
+}
 
 inline hand_ball make_hand_ball(const nsts::scenes::bouncing_ball_parameters& p, double theta,
                                 double gamma) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <nsts/core/errors.hpp>
+#include <nsts/core/status.hpp>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,59 @@ void expect_non_finite_state_rejected(Stepper& stepper, Stepper reference, const
   EXPECT_EQ(ra.status, rr.status);
   EXPECT_TRUE(same_bits(a, r));
   EXPECT_TRUE(stepper.impulse() == reference.impulse());
+}
+
+/// Whether two vectors hold the same bits (sizes included).
+template <class V>
+bool same_bits_vector(const V& a, const V& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+/// Whether two sets of work counters are equal, counter by counter.
+inline bool same_work(const nsts::work_counters& a, const nsts::work_counters& b) {
+  return a.force_evaluations == b.force_evaluations && a.lcp_solves == b.lcp_solves &&
+         a.lcp_iterations == b.lcp_iterations && a.newton_iterations == b.newton_iterations &&
+         a.rk_steps == b.rk_steps && a.rejected_steps == b.rejected_steps &&
+         a.event_location_steps == b.event_location_steps &&
+         a.critical_windows == b.critical_windows && a.moreau_fallbacks == b.moreau_fallbacks;
+}
+
+/// `a.step_n(x, h, n)` against `n` calls of `b.step(x, h)` (up to the first that fails), two
+/// steppers built alike and in the same state: the same status, steps, time reached, t, q, v
+/// and impulses bit for bit, and the same counters (summed over the successful steps). When
+/// all n succeeded both then take one more step, to the same bits (step_n left the stepper as
+/// the steps did). Returns the step-by-step result.
+template <class Stepper, class State>
+nsts::integrate_result expect_step_n_equals_steps(Stepper& a, Stepper& b, const State& x0,
+                                                  double h, long n) {
+  State xa = x0, xb = x0;
+  const nsts::integrate_result ra = a.step_n(xa, h, n);
+  nsts::integrate_result rb;
+  for (long k = 0; k < n; ++k) {
+    const nsts::step_result r = b.step(xb, h);
+    if (!r.ok()) {
+      rb.status = r.status;
+      break;
+    }
+    ++rb.steps;
+    rb.work += r.work;
+  }
+  rb.t = xb.t;
+  EXPECT_EQ(ra.status, rb.status);
+  EXPECT_EQ(ra.steps, rb.steps);
+  EXPECT_EQ(std::memcmp(&ra.t, &rb.t, sizeof(double)), 0) << ra.t << " vs " << rb.t;
+  EXPECT_TRUE(same_bits(xa, xb));
+  EXPECT_TRUE(same_bits_vector(a.impulse(), b.impulse()));
+  EXPECT_TRUE(same_work(ra.work, rb.work));
+  if (rb.ok()) {
+    const nsts::step_result sa = a.step(xa, h);
+    const nsts::step_result sb = b.step(xb, h);
+    EXPECT_EQ(sa.status, sb.status);
+    EXPECT_TRUE(same_bits(xa, xb));
+    EXPECT_TRUE(same_bits_vector(a.impulse(), b.impulse()));
+  }
+  return rb;
 }
 
 /// `n + 1` equispaced times on [0, T], computed by multiplication (no drift).

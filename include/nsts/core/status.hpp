@@ -75,4 +75,13 @@ struct step_result {
   bool ok() const noexcept { return status == step_status::success; }
 };
 
+/// Result of an integration loop (integrate_const, integrate_adaptive, moreau_jean::step_n).
+struct integrate_result {
+  step_status status = step_status::success;  ///< status of the step that ended the run
+  long steps = 0;                             ///< successful steps
+  double t = 0.0;                             ///< time reached
+  work_counters work;  ///< summed over the successful steps (integrate_adaptive: every attempt)
+  bool ok() const noexcept { return status == step_status::success; }
+};
+
 }  // namespace nsts

@@ -9,15 +9,6 @@
 
 namespace nsts {
 
-/// Result of an integration loop.
-struct integrate_result {
-  step_status status = step_status::success;  ///< status of the step that ended the run
-  long steps = 0;                             ///< successful steps
-  double t = 0.0;                             ///< time reached
-  work_counters work;                         ///< summed over the successful steps
-  bool ok() const noexcept { return status == step_status::success; }
-};
-
 /// Observer that does nothing.
 struct null_observer {
   template <class State>

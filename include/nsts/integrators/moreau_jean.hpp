@@ -144,6 +144,59 @@ class moreau_jean {
     }
   }
 
+  /// Advances `x` by `n` steps of size `h`, with the arithmetic of `n` calls of step(x, h):
+  /// the same t, q, v and impulses, bitwise. Stops at the first step that fails: `x` and
+  /// impulse() then hold the last good step's, and the result its status. Returns the
+  /// successful steps, the status (success when all n were), the time reached and the counters
+  /// summed over the successful steps (as integrate_const). Bad input throws before any step,
+  /// as step() would on it: h ≤ 0, the sizes, a non-finite t, q or v; and n < 0.
+  ///
+  /// For compile-time sizes and an LTI model, the operators for h are computed (when h is new)
+  /// once per call, and the steps advance a local copy of the state and impulses, written back
+  /// once: a loop of steps in registers, where calls of step() reload the stepper's constants
+  /// and store the state and impulses at every step. Otherwise it is the loop of step() calls.
+  integrate_result step_n(state_type& x, double h, long n) {
+    detail::require(n >= 0, "n", static_cast<double>(n), "must be >= 0");
+    // Once for the whole call: each step's result is tested, so every later input is finite.
+    check_step_input(x, h);
+    integrate_result res;
+    res.t = x.t;
+    if constexpr (fixed_sizes && Model::is_lti) {
+      prepare_lti(h, x.q);
+      state_type y = x;
+      contact_vector P = P_;
+      workspace w;
+      for (long k = 0; k < n; ++k) {
+        step_result r;
+        w.P = P;
+        trial_step(y, h, w, r);
+        if (!r.ok() || !detail::all_finite(w.next)) {
+          // (step() reports the same: its input here is finite, so it would not throw)
+          res.status = r.ok() ? step_status::non_finite : r.status;
+          break;
+        }
+        y = w.next;
+        P = w.P;
+        ++res.steps;
+        res.work += r.work;
+      }
+      x = y;
+      P_ = P;
+    } else {
+      for (long k = 0; k < n; ++k) {
+        const step_result r = step(x, h);
+        if (!r.ok()) {
+          res.status = r.status;
+          break;
+        }
+        ++res.steps;
+        res.work += r.work;
+      }
+    }
+    res.t = x.t;
+    return res;
+  }
+
  private:
   // h and the sizes. (An h equal to the one the LTI operators were computed for passed this
   // check then: cached_h_ starts as NaN and is only ever set to a checked h.)
@@ -183,13 +236,9 @@ class moreau_jean {
   // on success only.
   NSTS_INLINE step_result step_with(state_type& x, double h, workspace& w) {
     step_result r;
-    w.next.t = x.t + h;
     w.P = P_;  // the warm start of the LCP
-    if constexpr (Model::is_lti) {
-      step_lti(x, h, w, r);
-    } else {
-      step_nonlinear(x, h, w, r);
-    }
+    if constexpr (Model::is_lti) prepare_lti(h, x.q);
+    trial_step(x, h, w, r);
     if (!r.ok() || !detail::all_finite(w.next)) {
       // The LTI step checks x.q and x.v here, off the hot path: a non-finite coefficient of
       // either makes q_{k+1} non-finite (it is q_k + h((1−θ)v_k + θv_{k+1}), and v_{k+1}
@@ -212,6 +261,17 @@ class moreau_jean {
     detail::commit(x.v, w.next.v);
     detail::commit(P_, w.P);
     return r;
+  }
+
+  // The trial step from x, the LCP's warm start in w.P (the LTI operators prepared for h):
+  // writes w.next, w.P and r.
+  NSTS_INLINE void trial_step(const state_type& x, double h, workspace& w, step_result& r) {
+    w.next.t = x.t + h;
+    if constexpr (Model::is_lti) {
+      step_lti(x, h, w, r);
+    } else {
+      step_nonlinear(x, h, w, r);
+    }
   }
 
   // A step that failed (status s) or whose result is not finite (s = success): throws for a
@@ -331,7 +391,6 @@ class moreau_jean {
   }
 
   NSTS_INLINE void step_lti(const state_type& x, double h, workspace& w, step_result& r) {
-    prepare_lti(h, x.q);
     const auto& H = model_.constraints().jacobian();
     const auto& rho = model_.impact_law().restitution();
     const double th = p_.theta;
