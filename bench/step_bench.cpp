@@ -21,7 +21,9 @@
 // both give the same trajectory to round-off). The target: nsts within 1.2× of the hand loop.
 // overhead/nsts_status_only: the same nsts loop testing only the status, not summing the
 // counters (the hand loop counts nothing). overhead/paired/<scene>/theta=<θ>: the status-only
-// loop and the hand loop in turn, their ratio taken within each pair (see register_paired).
+// loop and the hand loop in turn, their ratio taken within each pair (see register_paired);
+// overhead/paired_step_n: the same with one moreau_jean::step_n call against the hand loop's
+// one-loop counterpart (nsts_perf::hand_run).
 //
 // sizes/<scene>/<variant>: the same trajectories (and three independent balls, 3 DOF and 3
 // contacts, h = 1/512 over [0, 4]) with fixed sizes, with nsts::dynamic sizes and their default
