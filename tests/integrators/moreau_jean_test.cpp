@@ -200,8 +200,8 @@ TEST(MoreauJean, LcpFailureLeavesStateUntouched) {
 // Against n calls of step() (nsts_test::expect_step_n_equals_steps), for both θ: the ball over
 // [0, 4] (bounces, the accumulation at 3, rest on the ground), the free and the loaded
 // oscillator (impacts; pressed on the wall), the rod (two coupled contacts, enumerative LCP),
-// the pendulum against its wall (nonlinear: the step-by-step path), each with impacts on the
-// way.
+// the pendulum against its wall (nonlinear: the step-by-step path), a damped oscillator under
+// a time-dependent load, each with impacts on the way.
 TEST(MoreauJeanStepN, EqualsRepeatedStepsBitwise) {
   namespace sc = nsts::scenes;
   const auto check = [](const auto& model, const auto& x0, double h, long n, long min_lcp,
@@ -227,6 +227,16 @@ TEST(MoreauJeanStepN, EqualsRepeatedStepsBitwise) {
   check(nsts_test::make_rod(vector<2>(-2.0, 0.3), vector<2>(0.5, 0.5)),
         state<2>{0.0, vector<2>(0.5, 0.1), vector<2>::Zero()}, 1e-3, 3000, 100, "rod");
   check(sc::make_pendulum_wall(), sc::pendulum_wall_initial_state(), 1e-2, 500, 3, "pendulum");
+  // A time-dependent load (the LTI step reads t: f(t + θh) at every step), pressing the
+  // damped oscillator on its wall and pulling it off again.
+  const auto load = [](double t) { return vector<1>(-1.0 + 1.5 * std::cos(3.0 * t)); };
+  const auto forced = nsts::make_system(
+      nsts::constant_inertia<1>(1.0),
+      nsts::linear_force<1, decltype(load)>(load, matrix<1, 1>(0.1), matrix<1, 1>(1.0)),
+      nsts::linear_constraints<1, 1>(matrix<1, 1>(1.0), vector<1>(0.0)),
+      nsts::newton_impact_law<1>(vector<1>(0.5)));
+  check(forced, state<1>{0.0, vector<1>(0.5), vector<1>(0.0)}, 1.0 / 256, 4096, 50,
+        "time-dependent load");
 }
 
 TEST(MoreauJeanStepN, StopsAtTheFailingStepWithTheLastGoodState) {
