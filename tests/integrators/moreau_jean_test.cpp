@@ -266,8 +266,8 @@ TEST(MoreauJeanStepN, StopsAtTheFailingStepWithTheLastGoodState) {
 
 TEST(MoreauJeanStepN, RejectsBadInputBeforeAnyStep) {
   // n < 0, h ≤ 0 or non-finite, a non-finite t, q or v: nsts::invalid_argument naming it, the
-  // state untouched, the stepper too (its next call gives a fresh stepper's bits). n = 0: a
-  // successful call that does nothing.
+  // state untouched, the stepper too (its next call gives the bits of a reference stepper that
+  // never saw the bad input). n = 0: a successful call that does nothing.
   const auto model = oscillator(1, 0.1, 1, -0.5, 0.5);
   using mj_t = nsts::moreau_jean<nsts::scenes::linear_oscillator_model>;
   const state<1> good{0.25, vector<1>(0.01), vector<1>(-1.0)};

@@ -356,8 +356,12 @@ class moreau_jean {
         if constexpr (lti_has_K) Mhat += ht * ht * model_.force().stiffness();
         lu_.compute(Mhat);
       }
-      mhat_solve_into(MinvH_, H, q);
-      W_.noalias() = H.transpose() * MinvH_;
+      // With M̂ = M, M̂⁻¹H and W do not depend on h: computed on the first step only (an
+      // adaptive driver changes h at almost every step; then only the load's term is new).
+      if (!lti_mhat_is_m || !(cached_h_ == cached_h_)) {
+        mhat_solve_into(MinvH_, H, q);
+        W_.noalias() = H.transpose() * MinvH_;
+      }
     }
     prepare_free_map(h, q);
     cached_h_ = h;
