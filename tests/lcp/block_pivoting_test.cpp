@@ -91,15 +91,19 @@ TEST(BlockPivoting, BandAndGeneralSparsePathsMatchADenseSolve) {
   }
 }
 
-// The sparse solve keeps a workspace from call to call: one backend object solving a sequence
-// of problems of different sizes, masks and patterns answers each exactly as a fresh object.
+// The sparse solve keeps a grow-only workspace from call to call (buffers larger than the
+// problem at hand, read through views): one backend object solving a sequence of problems of
+// different sizes, masks and patterns (band paths of half-bandwidth 1 to 4, the general path at
+// half-bandwidth 10, an uncompressed W) answers each exactly as a fresh object.
 TEST(BlockPivoting, WorkspaceReuseAcrossSizesAndMasksChangesNothing) {
   cat::rng r(99);
   const nsts::block_pivoting_lcp reused;
-  for (int trial = 0; trial < 12; ++trial) {
+  for (int trial = 0; trial < 16; ++trial) {
     SCOPED_TRACE(trial);
     const Eigen::Index n = trial % 3 == 0 ? 30 : (trial % 3 == 1 ? 7 : 18);
-    const sparse W = trial % 2 == 0 ? bead_delassus(n) : spd_band(n, trial % 4 + 1, r);
+    const Eigen::Index bw = trial % 4 == 3 ? 10 : trial % 4 + 1;
+    sparse W = trial % 2 == 0 ? bead_delassus(n) : spd_band(n, bw, r);
+    if (trial % 5 == 4) W.uncompress();
     const Eigen::VectorXd q = r.vector(n, -1.0, 1.0);
     Eigen::Array<bool, Eigen::Dynamic, 1> active(n);
     for (Eigen::Index i = 0; i < n; ++i) active(i) = r.uniform(0.0, 1.0) < 0.7;

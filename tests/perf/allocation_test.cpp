@@ -39,6 +39,8 @@ namespace nsts_perf_eigen {
 #include "perf_scenes.hpp"
 #include "test_scenes.hpp"
 
+#include <nsts/scenes/bead_column.hpp>
+
 // ---- counting allocators (single-threaded test: plain counters) -----------------------------
 
 namespace {
@@ -383,6 +385,31 @@ TEST(Allocation, DynamicSizes) {
   // A 1×1 problem has one size: with scalar_lcp nothing grows after the first step.
   EXPECT_EQ(b.first.later_malloc, 0);
   EXPECT_EQ(b.first.later_new, 0);
+}
+
+// The bead column (the sparse path: sparse M⁻¹H and W, the LCP solved in place on the active
+// set by block pivoting, the default backend): a compact column of 60 beads dropped 5 cm lands
+// (the impact wave runs up the column, the active set changes from step to step) and comes to
+// rest with every contact active. The beads touch from the start, so the first step already
+// solves an LCP: the stepper's vectors and the backend's grow-only workspace are sized there,
+// and no later step allocates, in the first run or again.
+TEST(Allocation, BeadColumnSparsePath) {
+  nsts::scenes::bead_column_parameters p;
+  p.beads = 60;
+  p.d = 0.01;
+  p.gap = 0.0;
+  p.drop = 0.05;
+  const auto column = nsts::scenes::make_bead_column(p);
+  const auto x0 = nsts::scenes::bead_column_initial_state(p);
+  using column_t = nsts::scenes::bead_column_model;
+  const auto a = dynamic_run([&] { return nsts::moreau_jean<column_t>(column); }, x0, 1e-3, 600);
+  report(a, "moreau_jean, bead column (60 beads)");
+  EXPECT_GE(a.first.contact_steps, 400) << "the run must land and rest";
+  EXPECT_GT(a.first.first_step_malloc, 0) << "the workspaces are sized on the first step";
+  EXPECT_EQ(a.first.later_malloc, 0) << "only the first step allocates";
+  EXPECT_EQ(a.first.later_new, 0);
+  EXPECT_EQ(a.again.first_step_malloc + a.again.later_malloc, 0);
+  EXPECT_EQ(a.again.first_step_new + a.again.later_new, 0);
 }
 
 // lemke_lcp<dynamic> keeps its work arrays in a grow-only workspace: once it has solved a problem

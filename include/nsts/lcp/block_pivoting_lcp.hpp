@@ -22,11 +22,35 @@
 namespace nsts {
 namespace detail {
 
-/// The index set and values of one block-pivoting iterate on a local problem of size k.
+/// Grows a plain vector to at least n coefficients (never shrinks it): a buffer reused from
+/// call to call through `.head(k)`, allocated only when a larger k than any before occurs.
+template <class Vec>
+void grow_to(Vec& v, Eigen::Index n) {
+  if (v.size() < n) v.resize(n);
+}
+
+/// The index set and values of one block-pivoting iterate on a local problem of size k, in
+/// grow-only storage (views of size k: a later problem of another size reuses it).
 struct bpp_iterate {
-  Eigen::Array<bool, Eigen::Dynamic, 1> free;  ///< F: z_F = −W_FF⁻¹ q_F; off F z_i = 0
-  Eigen::VectorXd z, w;                        ///< the iterate and w = W z + q
-  Eigen::VectorXd delta;                       ///< feasibility slack per index (see below)
+  Eigen::Index k = 0;
+  Eigen::Array<bool, Eigen::Dynamic, 1> free_buffer;
+  Eigen::VectorXd z_buffer, w_buffer, delta_buffer;
+
+  /// Room for problems up to size n.
+  void reserve(Eigen::Index n) {
+    grow_to(free_buffer, n);
+    grow_to(z_buffer, n);
+    grow_to(w_buffer, n);
+    grow_to(delta_buffer, n);
+  }
+  void resize(Eigen::Index n) {
+    reserve(n);
+    k = n;
+  }
+  auto free() { return free_buffer.head(k); }  ///< F: z_F = −W_FF⁻¹ q_F; off F z_i = 0
+  auto z() { return z_buffer.head(k); }        ///< the iterate
+  auto w() { return w_buffer.head(k); }        ///< w = W z + q
+  auto delta() { return delta_buffer.head(k); }  ///< feasibility slack per index (see below)
 };
 
 /// Block principal pivoting on a problem of size `k` given by two operations:
@@ -44,22 +68,26 @@ struct bpp_iterate {
 template <class SolveFree, class Apply>
 lcp_status block_pivoting(bpp_iterate& it, int trials_allowed, int max_iterations,
                           int& iterations, SolveFree&& solve_free, Apply&& apply) {
-  const Eigen::Index k = it.free.size();
+  const Eigen::Index k = it.k;
+  auto free = it.free();
+  auto z = it.z();
+  auto w = it.w();
+  auto delta = it.delta();
   Eigen::Index best = k + 1;
   int trials = trials_allowed;
   for (iterations = 1; iterations <= max_iterations; ++iterations) {
-    if (!solve_free(it.free, it.z)) return lcp_status::not_applicable;
-    apply(it.z, it.w, it.delta);
+    if (!solve_free(free, z)) return lcp_status::not_applicable;
+    apply(z, w, delta);
     Eigen::Index count = 0, last = -1;
     for (Eigen::Index i = 0; i < k; ++i) {
-      const bool bad = it.free(i) ? !(it.z(i) >= -it.delta(i)) : !(it.w(i) >= -it.delta(i));
+      const bool bad = free(i) ? !(z(i) >= -delta(i)) : !(w(i) >= -delta(i));
       if (bad) {
         ++count;
         last = i;
       }
     }
     if (count == 0) {
-      it.z = it.z.cwiseMax(0.0);
+      z = z.cwiseMax(0.0);
       return lcp_status::solved;
     }
     const bool block = count < best || trials > 0;
@@ -70,11 +98,11 @@ lcp_status block_pivoting(bpp_iterate& it, int trials_allowed, int max_iteration
       --trials;
     }
     for (Eigen::Index i = 0; i < k; ++i) {
-      const bool bad = it.free(i) ? !(it.z(i) >= -it.delta(i)) : !(it.w(i) >= -it.delta(i));
+      const bool bad = free(i) ? !(z(i) >= -delta(i)) : !(w(i) >= -delta(i));
       if (bad && (block || i == last)) {
-        it.free(i) = !it.free(i);
-      } else if (block && !it.free(i) && it.w(i) <= it.delta(i)) {
-        it.free(i) = true;  // binding off F (w_i ≈ 0): free it too, see below
+        free(i) = !free(i);
+      } else if (block && !free(i) && w(i) <= delta(i)) {
+        free(i) = true;  // binding off F (w_i ≈ 0): free it too, see below
       }
     }
   }
@@ -82,12 +110,34 @@ lcp_status block_pivoting(bpp_iterate& it, int trials_allowed, int max_iteration
   return lcp_status::iteration_limit;
 }
 
+/// A compressed column-major sparse matrix viewed in place (W itself, or a principal submatrix
+/// in a sparse_buffer).
+using sparse_view = Eigen::Map<const Eigen::SparseMatrix<double>>;
+
+/// A compressed column-major sparse matrix in grow-only storage (no allocation once it has held
+/// a matrix with as many columns and entries), read through view().
+struct sparse_buffer {
+  Eigen::Matrix<int, Eigen::Dynamic, 1> outer, inner;
+  Eigen::VectorXd value;
+  Eigen::Index size = 0, nnz = 0;  // a square matrix: size × size, nnz entries
+
+  sparse_view view() const {
+    return sparse_view(size, size, nnz, outer.data(), inner.data(), value.data());
+  }
+};
+
+/// The view of a compressed column-major sparse matrix.
+inline sparse_view view_of(const Eigen::SparseMatrix<double>& A) {
+  return sparse_view(A.rows(), A.cols(), A.nonZeros(), A.outerIndexPtr(), A.innerIndexPtr(),
+                     A.valuePtr());
+}
+
 /// W is symmetric to round-off (relative 1e-12 of its largest entry), for a compressed W:
 /// each entry against its transpose, looked up by binary search (no copy of W).
-inline bool sparse_is_symmetric(const Eigen::SparseMatrix<double>& W) {
+inline bool sparse_is_symmetric(const sparse_view& W) {
   double scale = 1e-300, asym = 0.0;
   for (Eigen::Index j = 0; j < W.outerSize(); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator e(W, j); e; ++e) {
+    for (sparse_view::InnerIterator e(W, j); e; ++e) {
       scale = std::max(scale, std::abs(e.value()));
       if (e.row() != j) asym = std::max(asym, std::abs(e.value() - W.coeff(j, e.row())));
     }
@@ -105,34 +155,31 @@ Eigen::Index indices_where(const Mask& mask, Eigen::Index n, Index& idx) {
   return k;
 }
 
-/// out = A(sel, sel) for the k sorted indices `sel(0..k−1)` of a column-major sparse A, with
-/// `local(i)` the position of i in sel (−1 when not selected), written directly in compressed
-/// form (the rows stay sorted): O(nnz of the selected columns), and no allocation when `out`
-/// already has k columns and room for the entries.
+/// out = A(sel, sel) for the k sorted indices `sel(0..k−1)` of a compressed column-major sparse
+/// A, with `local(i)` the position of i in sel (−1 when not selected), written directly in
+/// compressed form (the rows stay sorted): O(nnz of the selected columns). The buffer grows to
+/// A's column count and entry count on its first use, so that no later extraction from a matrix
+/// of that pattern allocates, whatever k.
 template <class Sel, class Local>
-void extract_principal(const Eigen::SparseMatrix<double>& A, const Sel& sel, Eigen::Index k,
-                       const Local& local, Eigen::SparseMatrix<double>& out) {
-  Eigen::Index upper = 0;
-  for (Eigen::Index a = 0; a < k; ++a)
-    upper += A.outerIndexPtr()[sel(a) + 1] - A.outerIndexPtr()[sel(a)];
-  out.resize(k, k);
-  out.resizeNonZeros(upper);
-  int* outer = out.outerIndexPtr();
-  int* inner = out.innerIndexPtr();
-  double* value = out.valuePtr();
+void extract_principal(const sparse_view& A, const Sel& sel, Eigen::Index k, const Local& local,
+                       sparse_buffer& out) {
+  grow_to(out.outer, A.outerSize() + 1);
+  grow_to(out.inner, A.nonZeros());
+  grow_to(out.value, A.nonZeros());
   int nz = 0;
   for (Eigen::Index a = 0; a < k; ++a) {
-    outer[a] = nz;
-    for (Eigen::SparseMatrix<double>::InnerIterator e(A, sel(a)); e; ++e) {
+    out.outer(a) = nz;
+    for (sparse_view::InnerIterator e(A, sel(a)); e; ++e) {
       const Eigen::Index i = local(e.row());
       if (i < 0) continue;
-      inner[nz] = static_cast<int>(i);
-      value[nz] = e.value();
+      out.inner(nz) = static_cast<int>(i);
+      out.value(nz) = e.value();
       ++nz;
     }
   }
-  outer[k] = nz;
-  out.resizeNonZeros(nz);
+  out.outer(k) = nz;
+  out.size = k;
+  out.nnz = nz;
 }
 
 /// LDLᵀ of a symmetric band matrix of half-bandwidth `bw`, in the natural order (no fill
@@ -143,13 +190,20 @@ struct banded_ldlt {
   Eigen::MatrixXd L;
   Eigen::Index n = 0, bw = 0;
 
-  /// Sizes the storage for n × n with half-bandwidth bw and clears it (allocates only when it
-  /// grows).
+  /// Room for matrices up to size × size with half-bandwidth up to bw (grows only: L may keep
+  /// more rows and columns than a later matrix uses).
+  void reserve(Eigen::Index size, Eigen::Index half_bandwidth) {
+    if (L.rows() < half_bandwidth + 1 || L.cols() < size) {
+      L.resize(std::max(L.rows(), half_bandwidth + 1), std::max(L.cols(), size));
+    }
+  }
+  /// Sizes the storage for n × n with half-bandwidth bw and clears it (allocates only when
+  /// either exceeds what was reserved or used before).
   void reset(Eigen::Index size, Eigen::Index half_bandwidth) {
     n = size;
     bw = half_bandwidth;
-    if (L.rows() != bw + 1 || L.cols() < n) L.resize(bw + 1, n);
-    L.leftCols(n).setZero();
+    reserve(n, bw);
+    L.leftCols(n).setZero();  // every row (contiguous: one memset, rows unused here included)
   }
   /// Entry (i, j), i ≥ j, i − j ≤ bw, of the matrix (before factorize).
   double& lower(Eigen::Index i, Eigen::Index j) { return L(i - j, j); }
@@ -218,9 +272,13 @@ void set_zero(Eigen::MatrixBase<VecZ>& z, Eigen::Index n) {
 /// or SparseLU.
 ///
 /// **Memory.** The sparse solve keeps its work vectors in a workspace (a `mutable` member
-/// reused from call to call): on the banded path nothing is allocated while the number of
-/// active indices stays the same (resting contacts); a new count resizes the vectors of that
-/// length. The general pattern's factorizations and the dense path allocate per call. A
+/// reused from call to call): grow-only storage, viewed at the active set's size. On the
+/// banded path the first solve of a problem of size n allocates it (vectors of length n, room
+/// for W's entries, the band factor's n columns; a wider band than any before grows it); later
+/// solves of problems of that size and pattern allocate nothing, whatever their active sets (a
+/// column of beads landing changes its active set at every step). An uncompressed W is copied
+/// into a compressed one on every call. The general pattern's
+/// factorizations and the dense path allocate per call. A
 /// backend object is therefore not to be used from two threads at once (copy it: a copy
 /// copies the workspace).
 ///
@@ -273,10 +331,9 @@ struct block_pivoting_lcp {
                            1e-12 * std::max(Wd.cwiseAbs().maxCoeff(), 1e-300);
     const Eigen::VectorXd qd = q;
     Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> f;
-    const auto solve_free = [&](const Eigen::Array<bool, Eigen::Dynamic, 1>& free,
-                                Eigen::VectorXd& zz) {
+    const auto solve_free = [&](const auto& free, auto& zz) {
       const Eigen::Index nf = detail::indices_where(free, n, f);
-      zz.setZero(n);
+      zz.setZero();
       if (nf == 0) return true;
       Eigen::MatrixXd S(nf, nf);
       Eigen::VectorXd r(nf);
@@ -296,7 +353,7 @@ struct block_pivoting_lcp {
       for (Eigen::Index a = 0; a < nf; ++a) zz(f(a)) = x(a);
       return true;
     };
-    const auto apply = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& ww, Eigen::VectorXd& dd) {
+    const auto apply = [&](const auto& zz, auto& ww, auto& dd) {
       ww.noalias() = Wd * zz + qd;
       dd.noalias() = Wd.cwiseAbs() * zz.cwiseAbs();
       dd = tolerance * (dd + qd.cwiseAbs());
@@ -319,7 +376,7 @@ struct block_pivoting_lcp {
   template <class VecQ, class Mask, class VecZ>
   lcp_report solve_active(const Eigen::SparseMatrix<double>& W, const Eigen::MatrixBase<VecQ>& q,
                           const Mask& active, Eigen::MatrixBase<VecZ>& z) const {
-    using inner_iterator = Eigen::SparseMatrix<double>::InnerIterator;
+    using inner_iterator = detail::sparse_view::InnerIterator;
     lcp_report rep;
     const Eigen::Index n = q.size();
     if (W.rows() != n || W.cols() != n || static_cast<Eigen::Index>(active.size()) != n) {
@@ -328,34 +385,35 @@ struct block_pivoting_lcp {
       return rep;
     }
     sparse_workspace& ws = ws_;
+    // Every work vector is a view of size k (or n) on grow-only storage: nothing is allocated
+    // once a problem of this n has been solved, whatever the number of active indices.
     // Local numbering of the active indices: act(a) is the a-th one, pos(i) its local index
     // (−1 off A).
     const Eigen::Index k = detail::indices_where(active, n, ws.act);
     const auto act = ws.act.head(k);
-    if (ws.pos.size() != n) ws.pos.resize(n);
-    ws.pos.setConstant(-1);
+    detail::grow_to(ws.pos, n);
+    ws.pos.head(n).setConstant(-1);
     for (Eigen::Index a = 0; a < k; ++a) ws.pos(act(a)) = a;
-    if (ws.qa.size() != k) ws.qa.resize(k);
-    const Eigen::VectorXd& qa = ws.qa;
-    for (Eigen::Index a = 0; a < k; ++a) ws.qa(a) = q.coeff(act(a));
+    detail::grow_to(ws.qa, n);
+    detail::grow_to(ws.za, n);
+    detail::grow_to(ws.res_w, n);
+    detail::grow_to(ws.res_s, n);
+    auto qa = ws.qa.head(k);
+    auto za = ws.za.head(k);
+    auto res_w = ws.res_w.head(k);
+    auto res_s = ws.res_s.head(k);
+    for (Eigen::Index a = 0; a < k; ++a) qa(a) = q.coeff(act(a));
     // W_AA, in the local numbering: W itself when every index is active and W is compressed
     // (no copy).
-    const bool in_place = k == n && W.isCompressed();
-    if (!in_place) {
-      if (W.isCompressed()) {
-        detail::extract_principal(W, act, k, ws.pos, ws.w_local);
-      } else {
-        ws.w_local = W;  // uncompressed input (rare): compressed copy first
-        ws.w_local.makeCompressed();
-        if (k != n) {
-          ws.w_compressed.swap(ws.w_local);
-          detail::extract_principal(ws.w_compressed, act, k, ws.pos, ws.w_local);
-        }
-      }
+    const Eigen::SparseMatrix<double>* Wc = &W;
+    if (!W.isCompressed()) {  // uncompressed input (rare): a compressed copy first
+      ws.w_compressed = W;
+      ws.w_compressed.makeCompressed();
+      Wc = &ws.w_compressed;
     }
-    const Eigen::SparseMatrix<double>& Wa = in_place ? W : ws.w_local;
-    Eigen::VectorXd& za = ws.za;
-    if (za.size() != k) za.resize(k);
+    const detail::sparse_view Wfull = detail::view_of(*Wc);
+    if (k != n) detail::extract_principal(Wfull, act, k, ws.pos, ws.w_local);
+    const detail::sparse_view Wa = k == n ? Wfull : ws.w_local.view();
     if (z.size() == n) {
       for (Eigen::Index a = 0; a < k; ++a) za(a) = z.coeff(act(a));
     } else {
@@ -367,10 +425,10 @@ struct block_pivoting_lcp {
       return r;
     };
     if (!tunables_valid() || !qa.allFinite() ||
-        (Wa.nonZeros() > 0 && !Wa.coeffs().head(Wa.nonZeros()).allFinite())) {
+        (Wa.nonZeros() > 0 && !Wa.coeffs().allFinite())) {
       za.setZero();
       rep.status = lcp_status::bad_input;
-      rep.residual = lcp_residual(Wa, qa, za, ws.res_w, ws.res_s).scaled;
+      rep.residual = lcp_residual(Wa, qa, za, res_w, res_s).scaled;
       return scatter(rep);
     }
     if (k == 0) return scatter(rep);
@@ -380,15 +438,18 @@ struct block_pivoting_lcp {
       for (inner_iterator e(Wa, j); e; ++e) band_all = std::max(band_all, std::abs(e.row() - j));
     // Removing rows and columns never widens a band: every W_FF is banded when W_AA is.
     const bool banded = symmetric && band_all <= banded_natural_order;
-    if (ws.fmap.size() != k) ws.fmap.resize(k);
-    if (ws.r.size() < k) ws.r.resize(k);
-    const auto solve_free = [&](const Eigen::Array<bool, Eigen::Dynamic, 1>& free,
-                                Eigen::VectorXd& zz) {
+    detail::grow_to(ws.fmap, n);
+    detail::grow_to(ws.r, n);
+    detail::grow_to(ws.f, n);
+    ws.it.reserve(n);
+    if (banded) ws.band.reserve(n, band_all);
+    auto fmap = ws.fmap.head(k);
+    const auto solve_free = [&](const auto& free, auto& zz) {
       const Eigen::Index nf = detail::indices_where(free, k, ws.f);
       const auto f = ws.f.head(nf);
-      ws.fmap.setConstant(-1);
-      for (Eigen::Index b = 0; b < nf; ++b) ws.fmap(f(b)) = b;
-      zz.setZero(k);
+      fmap.setConstant(-1);
+      for (Eigen::Index b = 0; b < nf; ++b) fmap(f(b)) = b;
+      zz.setZero();
       if (nf == 0) return true;
       auto r = ws.r.head(nf);
       for (Eigen::Index b = 0; b < nf; ++b) r(b) = -qa(f(b));
@@ -399,7 +460,7 @@ struct block_pivoting_lcp {
         ws.band.reset(nf, band_all);
         for (Eigen::Index b = 0; b < nf; ++b)
           for (inner_iterator e(Wa, f(b)); e; ++e) {
-            const Eigen::Index i = ws.fmap(e.row());
+            const Eigen::Index i = fmap(e.row());
             if (i >= b) ws.band.lower(i, b) = e.value();
           }
         if (!ws.band.factorize()) return false;
@@ -410,8 +471,8 @@ struct block_pivoting_lcp {
       }
       // General pattern: W_FF extracted (W_AA itself when F is every active index) and
       // factorized by Eigen (simplicial LDLᵀ after AMD, or SparseLU), which allocates.
-      if (nf != k) detail::extract_principal(Wa, f, nf, ws.fmap, ws.s_free);
-      const Eigen::SparseMatrix<double>& S = nf != k ? ws.s_free : Wa;
+      if (nf != k) detail::extract_principal(Wa, f, nf, fmap, ws.s_free);
+      const Eigen::SparseMatrix<double> S = nf != k ? ws.s_free.view() : Wa;
       Eigen::VectorXd x;
       if (symmetric) {
         Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(S);
@@ -427,13 +488,13 @@ struct block_pivoting_lcp {
       for (Eigen::Index b = 0; b < nf; ++b) zz(f(b)) = x(b);
       return true;
     };
-    const auto apply = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& ww, Eigen::VectorXd& dd) {
+    const auto apply = [&](const auto& zz, auto& ww, auto& dd) {
       ww = qa;
       ww.noalias() += Wa * zz;
       dd.noalias() = Wa.cwiseAbs() * zz.cwiseAbs();
       dd = tolerance * (dd + qa.cwiseAbs());
     };
-    rep = finish(Wa, qa, za, ws.it, ws.res_w, ws.res_s, solve_free, apply, rep);
+    rep = finish(Wa, qa, za, ws.it, res_w, res_s, solve_free, apply, rep);
     return scatter(rep);
   }
 
@@ -446,18 +507,21 @@ struct block_pivoting_lcp {
   struct sparse_workspace {
     Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> act, pos, f, fmap;
     Eigen::VectorXd qa, za, r, res_w, res_s;
-    Eigen::SparseMatrix<double> w_local, w_compressed, s_free;
+    detail::sparse_buffer w_local, s_free;
+    Eigen::SparseMatrix<double> w_compressed;
     detail::bpp_iterate it;
     detail::banded_ldlt band;
   };
   mutable sparse_workspace ws_{};
 
-  template <class MatW, class VecQ, class VecZ, class SolveFree, class Apply>
+  // The iteration from the warm start in z, and the report. z is a plain vector (resized) or a
+  // view of q's size; res_w and res_s are the residual's work vectors (the same).
+  template <class MatW, class VecQ, class VecZ, class VecWork, class SolveFree, class Apply>
   lcp_report finish(const MatW& W, const VecQ& q, Eigen::MatrixBase<VecZ>& z,
-                    detail::bpp_iterate& it, Eigen::VectorXd& res_w, Eigen::VectorXd& res_s,
+                    detail::bpp_iterate& it, VecWork& res_w, VecWork& res_s,
                     SolveFree&& solve_free, Apply&& apply, lcp_report rep) const {
     if (q.size() == 0 || q.minCoeff() >= 0.0) {  // z = 0 solves, whatever W
-      z.derived().setZero(q.size());
+      detail::set_zero(z, q.size());
       rep.iterations = 0;
       rep.residual = lcp_residual(W, q, z, res_w, res_s).scaled;
       rep.status = lcp_status::solved;
@@ -465,16 +529,20 @@ struct block_pivoting_lcp {
     }
     // The start: F = {i : w_i ≤ δ_i} at the warm start z (projected on z ≥ 0; 0 when absent
     // or not finite), see the class comment.
-    it.z.setZero(q.size());
-    if (z.size() == q.size() && z.allFinite()) it.z = z.derived().cwiseMax(0.0);
-    apply(it.z, it.w, it.delta);
-    it.free = it.w.array() <= it.delta.array();
+    it.resize(q.size());
+    auto z0 = it.z();
+    auto w0 = it.w();
+    auto delta0 = it.delta();
+    z0.setZero();
+    if (z.size() == q.size() && z.allFinite()) z0 = z.derived().cwiseMax(0.0);
+    apply(z0, w0, delta0);
+    it.free() = w0.array() <= delta0.array();
     const lcp_status s = detail::block_pivoting(it, trials, max_iterations, rep.iterations,
                                                 solve_free, apply);
-    if (s == lcp_status::solved && it.z.allFinite()) {
-      z.derived() = it.z;
+    if (s == lcp_status::solved && z0.allFinite()) {
+      z.derived() = z0;
     } else {
-      z.derived().setZero(q.size());
+      detail::set_zero(z, q.size());
     }
     rep.residual = lcp_residual(W, q, z, res_w, res_s).scaled;
     if (s == lcp_status::not_applicable) {
