@@ -159,8 +159,7 @@ class moreau_jean {
     detail::require(n >= 0, "n", static_cast<double>(n), "must be >= 0");
     // Once for the whole call: each step's result is tested, so every later input is finite.
     check_step_input(x, h);
-    integrate_result res;
-    res.t = x.t;
+    integrate_result res;  // (res.t is set after the loop, on every path)
     if constexpr (fixed_sizes && Model::is_lti) {
       prepare_lti(h, x.q);
       state_type y = x;
