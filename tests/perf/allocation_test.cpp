@@ -405,6 +405,22 @@ TEST(Allocation, BeadColumnSparsePath) {
   const auto a = dynamic_run([&] { return nsts::moreau_jean<column_t>(column); }, x0, 1e-3, 600);
   report(a, "moreau_jean, bead column (60 beads)");
   EXPECT_GE(a.first.contact_steps, 400) << "the run must land and rest";
+  // The run must exercise changing active sets (the allocations this test rules out came from
+  // a new active-set length): the number of steps whose active count differs from the last.
+  {
+    nsts::moreau_jean<column_t> s(column);
+    auto x = x0;
+    int last = -1;
+    long changes = 0;
+    for (int k = 0; k < 600; ++k) {
+      const auto r = s.step(x, 1e-3);
+      ASSERT_TRUE(r.ok());
+      if (k > 0 && r.active_contacts != last) ++changes;
+      last = r.active_contacts;
+    }
+    EXPECT_GE(changes, 20) << "the active set must change along the run";
+    EXPECT_EQ(last, p.beads) << "the column must end at rest on every contact";
+  }
   EXPECT_GT(a.first.first_step_malloc, 0) << "the workspaces are sized on the first step";
   EXPECT_EQ(a.first.later_malloc, 0) << "only the first step allocates";
   EXPECT_EQ(a.first.later_new, 0);
