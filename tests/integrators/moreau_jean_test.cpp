@@ -178,6 +178,35 @@ TEST(MoreauJean, OverflowingResultIsReportedNotThrown) {
   EXPECT_EQ(x.t, big);
 }
 
+TEST(MoreauJean, OverflowOfTheVelocityAloneIsReported) {
+  // The result test reads t and q only (detail::time_and_positions_finite): q_{k+1} =
+  // q_k + h((1−θ)v_k + θv_{k+1}) carries a non-finite v_{k+1} into q_{k+1}, at θ = 0 through
+  // 0·∞ = NaN. Here v_{k+1} = h f overflows in free flight (no contact is predicted: the ball is
+  // high above the ground and at rest) while q_k, v_k and h·v_k are finite: at every θ the step
+  // must report non_finite and leave the state as it was, by step() and by step_n().
+  const double big = std::numeric_limits<double>::max();
+  nsts::scenes::bouncing_ball_parameters p;
+  p.f = -0.9 * big;
+  const state<1> start{0.0, vector<1>(1e300), vector<1>(0.0)};
+  for (double theta : {0.0, 0.5, 1.0}) {
+    SCOPED_TRACE("theta " + std::to_string(theta));
+    nsts::moreau_jean<nsts::scenes::bouncing_ball_model> mj(nsts::scenes::make_bouncing_ball(p),
+                                                             {theta, 0.5});
+    state<1> x = start;
+    const auto r = mj.step(x, 4.0);
+    EXPECT_EQ(r.status, nsts::step_status::non_finite);
+    EXPECT_EQ(r.active_contacts, 0);
+    EXPECT_TRUE(nsts_test::same_bits(x, start));
+    const auto res = mj.step_n(x, 4.0, 3);
+    EXPECT_EQ(res.status, nsts::step_status::non_finite);
+    EXPECT_EQ(res.steps, 0);
+    EXPECT_TRUE(nsts_test::same_bits(x, start));
+    // One step further down the scale, h f is finite (the same step succeeds).
+    EXPECT_TRUE(mj.step(x, 1.0).ok());
+    EXPECT_TRUE(std::isfinite(x.v(0)));
+  }
+}
+
 TEST(MoreauJean, LcpFailureLeavesStateUntouched) {
   nsts::moreau_jean<nsts::scenes::linear_oscillator_model, failing_backend> mj(
       oscillator(1, 0, 1, 0, 0.5));

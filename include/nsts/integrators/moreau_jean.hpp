@@ -18,14 +18,18 @@
 namespace nsts {
 namespace detail {
 
-/// True when t, every coefficient of q and every coefficient of v are finite, with one test:
-/// x − x is +0 for a finite x and NaN for ±∞ or NaN, so the sum of those differences is 0 or
-/// NaN, and only NaN compares unequal to itself (one compare and one branch in a 1-DOF step,
-/// where t, q and v tested apart cost three branches of their own).
+/// True when t and every coefficient of q are finite, with one test: x − x is +0 for a finite
+/// x and NaN for ±∞ or NaN, so the sum of those differences is 0 or NaN, and only NaN compares
+/// unequal to itself (one compare and one branch in a 1-DOF step).
+///
+/// For a Moreau–Jean result this is the test of the whole state: its q is
+/// `q_k + h((1−θ)v_k + θ v_{k+1})` coefficient by coefficient, so a non-finite coefficient of
+/// v_{k+1} makes the same coefficient of q_{k+1} non-finite, for every θ in [0, 1] — at θ = 0 too,
+/// since 0·(±∞) and 0·NaN are NaN (h is finite and positive). Testing v_{k+1} as well would cost
+/// a 1-DOF step three more instructions and never change the answer.
 template <int N>
-bool all_finite(const state<N>& s) {
-  const double d = (s.t - s.t) + (s.q.array() - s.q.array()).sum() +
-                   (s.v.array() - s.v.array()).sum();
+bool time_and_positions_finite(const state<N>& s) {
+  const double d = (s.t - s.t) + (s.q.array() - s.q.array()).sum();
   return d == d;
 }
 
@@ -169,7 +173,7 @@ class moreau_jean {
         step_result r;
         w.P = P;
         trial_step(y, h, w, r);
-        if (!r.ok() || !detail::all_finite(w.next)) {
+        if (!r.ok() || !detail::time_and_positions_finite(w.next)) {
           // (step() reports the same: its input here is finite, so it would not throw)
           res.status = r.ok() ? step_status::non_finite : r.status;
           break;
@@ -238,7 +242,7 @@ class moreau_jean {
     w.P = P_;  // the warm start of the LCP
     if constexpr (Model::is_lti) prepare_lti(h, x.q);
     trial_step(x, h, w, r);
-    if (!r.ok() || !detail::all_finite(w.next)) {
+    if (!r.ok() || !detail::time_and_positions_finite(w.next)) {
       // The LTI step checks x.q and x.v here, off the hot path: a non-finite coefficient of
       // either makes q_{k+1} non-finite (it is q_k + h((1−θ)v_k + θv_{k+1}), and v_{k+1}
       // holds v_k, or B v_k with every entry touched, 0·∞ being NaN) or makes the LCP fail.
@@ -363,6 +367,7 @@ class moreau_jean {
       }
     }
     prepare_free_map(h, q);
+    h_gamma_ = h * p_.gamma;
     cached_h_ = h;
   }
 
@@ -420,7 +425,7 @@ class moreau_jean {
     state_type& next = w.next;
     Uk.noalias() = H.transpose() * x.v;
     detail::gap_into(model_.constraints(), x.q, gbar);
-    gbar += (h * p_.gamma) * Uk;
+    gbar += h_gamma_ * Uk;  // h·γ, of compute_lti
     b.noalias() = H.transpose() * v_free;
     b += rho.cwiseProduct(Uk);
     if (!solve_lcp(W_, b, (gbar.array() <= 0.0), P, w, r)) {
@@ -429,7 +434,7 @@ class moreau_jean {
     }
     next.v = v_free;
     if (r.active_contacts > 0) next.v.noalias() += MinvH_ * P;
-    next.q = x.q + h * ((1.0 - th) * x.v + th * next.v);
+    next.q = x.q + h * (one_minus_theta_ * x.v + th * next.v);
   }
 
   // The step's LCP on the active contacts: extracted dense sub-problem, or in place on the
@@ -519,6 +524,8 @@ class moreau_jean {
   contact_vector P_;
   // LTI cache (constants of the run for a constant h).
   double cached_h_ = std::numeric_limits<double>::quiet_NaN();
+  double h_gamma_ = 0.0;  // h·γ for cached_h_ (the same product as computed in the step)
+  double one_minus_theta_ = 1.0 - p_.theta;  // (a constant of the run: not recomputed per step)
   std::conditional_t<lti_mhat_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu_{};
   std::conditional_t<lti_mhat_is_m || sparse, char, matrix_nn> scratch_{};  // M̂, then C + hθK
   minvh_type MinvH_;

@@ -148,7 +148,7 @@ inline bool sparse_is_symmetric(const sparse_view& W) {
 /// `idx` grows to n when shorter (a buffer reused from call to call). Returns the count.
 template <class Mask, class Index>
 Eigen::Index indices_where(const Mask& mask, Eigen::Index n, Index& idx) {
-  if (idx.size() < n) idx.resize(n);
+  grow_to(idx, n);
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < n; ++i)
     if (mask(i)) idx(k++) = i;
