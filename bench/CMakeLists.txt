@@ -47,6 +47,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(step_bench PRIVATE -Wno-array-bounds)
 endif()
 
+# The chart script on hand-made benchmark JSON (bench/perf_charts_test.cmake): its charts and
+# its --table output. Needs NSTS_PYTHON3 with matplotlib (found by the top-level CMakeLists.txt).
+if(NSTS_PYTHON3 AND NSTS_PYTHON3_HAS_MATPLOTLIB)
+  add_test(NAME bench.perf_charts
+           COMMAND ${CMAKE_COMMAND} "-DPYTHON=${NSTS_PYTHON3}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                   "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/perf_charts_test"
+                   -P ${PROJECT_SOURCE_DIR}/bench/perf_charts_test.cmake)
+  set_tests_properties(bench.perf_charts PROPERTIES LABELS bench TIMEOUT 120)
+endif()
+
 # Optional peer ratio against Siconos (Debian: libsiconos-kernel-dev; never required, not in
 # tools/setup). Debian 12's package ships a CMake config that cannot be loaded on its own: it
 # stops configuration with a FATAL_ERROR unless /usr/bin/siconos (package `siconos`) and the

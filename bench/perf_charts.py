@@ -11,9 +11,11 @@ step_bench and lcp_bench and draws, into docs/figures/ (or --out):
   least-squares slope of log(time) against log N in the legend.
 
 With repetitions (``--benchmark_repetitions=5 --benchmark_report_aggregates_only=true``) the
-medians are used; without, the single runs.
+medians are used; without, the single runs. ``--table`` also prints the time per step of every
+step_bench stepper and scene as a Markdown table (the one in docs/performance.md): with several
+step_bench files, each cell is the range of their medians (the charts take the last file's median).
 
-    python3 bench/perf_charts.py step.json lcp.json [--out docs/figures]
+    python3 bench/perf_charts.py step.json lcp.json [--out docs/figures] [--table]
 """
 
 import argparse
@@ -65,8 +67,10 @@ def slope(xs, ys):
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sxx if sxx > 0 else float("nan")
 
 
-def steps_chart(runs, out):
-    cells = {}  # (scene, regime) -> {method: ns}
+def step_cells(runs):
+    """The step/<method>/<scene>/<regime> runs: ({(scene, regime): {method: ns}}, methods in
+    the order met, (scene, regime) groups sorted by scene then free flight, impact, contact)."""
+    cells = {}
     methods = []
     for name, b in runs.items():
         parts = name.split("/")
@@ -76,10 +80,46 @@ def steps_chart(runs, out):
         cells.setdefault((scene, regime), {})[method] = seconds_per_step(b) * 1e9
         if method not in methods:
             methods.append(method)
-    if not cells:
-        return False
     order = ["free_flight", "impact", "contact"]
     groups = sorted(cells, key=lambda k: (k[0], order.index(k[1]) if k[1] in order else 9))
+    return cells, methods, groups
+
+
+def steps_table(run_sets):
+    """The time per step table of docs/performance.md, in Markdown (ns; three significant
+    digits, at least one decimal below 100 ns), from one or more step_bench runs (one
+    load_runs result each): a cell is the run's median, or the range "min–max" of the runs'
+    medians. None without step_bench runs."""
+    tables = [step_cells(runs) for runs in run_sets]
+    tables = [t for t in tables if t[0]]
+    if not tables:
+        return None
+    methods, groups = [], []
+    for _, ms, gs in tables:
+        methods += [m for m in ms if m not in methods]
+        groups += [g for g in gs if g not in groups]
+
+    def fmt(ns):
+        return f"{ns:.1f}" if ns < 100 else f"{ns:.0f}"
+
+    def cell(g, m):
+        values = [cells[g][m] for cells, _, _ in tables if g in cells and m in cells[g]]
+        if not values:
+            return "—"
+        lo, hi = fmt(min(values)), fmt(max(values))
+        return lo if lo == hi else f"{lo}–{hi}"
+
+    lines = ["| method | " + " | ".join(f"{s} {r.replace('_', ' ')}" for s, r in groups) + " |",
+             "|---|" + "---|" * len(groups)]
+    for m in methods:
+        lines.append(f"| {m} | " + " | ".join(cell(g, m) for g in groups) + " |")
+    return "\n".join(lines)
+
+
+def steps_chart(runs, out):
+    cells, methods, groups = step_cells(runs)
+    if not cells:
+        return False
     width = 0.8 / max(1, len(methods))
     fig, ax = plt.subplots(figsize=(max(8, 1.4 * len(groups)), 5))
     cmap = plt.get_cmap("tab10")
@@ -135,9 +175,15 @@ def main(argv):
     ap.add_argument("json", nargs="+", help="Google Benchmark JSON files")
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "docs",
                                                   "figures"))
+    ap.add_argument("--table", action="store_true",
+                    help="also print the time per step table (Markdown) to stdout")
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     runs = load_runs(args.json)
+    if args.table:
+        table = steps_table([load_runs([path]) for path in args.json])
+        if table is not None:
+            print(table)
     drew = [steps_chart(runs, args.out), bead_chart(runs, args.out)]
     if not any(drew):
         print("no step_bench or bead-column runs in the input", file=sys.stderr)
