@@ -39,13 +39,6 @@ nsts_add_benchmark(lcp_bench SOURCES lcp_bench.cpp
 # against dynamic sizes (docs/performance.md).
 nsts_add_benchmark(step_bench SOURCES step_bench.cpp)
 target_include_directories(step_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/perf)
-# GCC 12 at -O3 reports -Warray-bounds in rk_stages.hpp's build_jacobian for N = 1 (a 1×1
-# fixed matrix assigned to a run-time-sized block of a 6×6 bounded matrix: the vectorized path
-# it warns about is not taken for a 1×1 block at run time). A false positive; silenced for this
-# target only, so that the strict presets (-Werror) build it.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(step_bench PRIVATE -Wno-array-bounds)
-endif()
 
 # The chart script on hand-made benchmark JSON (bench/perf_charts_test.cmake): its charts and
 # its --table output. Needs NSTS_PYTHON3 with matplotlib (found by the top-level CMakeLists.txt).

@@ -173,7 +173,9 @@ class rk_implicit_stages {
     J.setZero(nz, nz);
     for (int i = 0; i < s; ++i) {
       for (int j = 0; j < s; ++j) {
-        auto blk = J.block(i * n, j * n, n, n);
+        // n × n, of compile-time size N when N is fixed (GCC 12 reads a dynamic-size block's
+        // source through 2-wide packets in code it cannot prove dead: -Warray-bounds on 1×1).
+        auto blk = J.template block<N, N>(i * n, j * n, n, n);
         blk = (-tau * Tableau::A[i][j]) * Fv -
               (tau * tau * A2[static_cast<std::size_t>(i * s + j)]) * Fq;
         if (i == j) blk += M0;
