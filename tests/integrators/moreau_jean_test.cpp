@@ -201,7 +201,7 @@ TEST(MoreauJean, OverflowOfTheVelocityAloneIsReported) {
     EXPECT_EQ(res.status, nsts::step_status::non_finite);
     EXPECT_EQ(res.steps, 0);
     EXPECT_TRUE(nsts_test::same_bits(x, start));
-    // One step further down the scale, h f is finite (the same step succeeds).
+    // With h = 1, v_{k+1} = h·f = −0.9·DBL_MAX is finite, and so is the step's result.
     EXPECT_TRUE(mj.step(x, 1.0).ok());
     EXPECT_TRUE(std::isfinite(x.v(0)));
   }
