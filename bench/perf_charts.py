@@ -80,24 +80,29 @@ def step_cells(runs):
         cells.setdefault((scene, regime), {})[method] = seconds_per_step(b) * 1e9
         if method not in methods:
             methods.append(method)
+    return cells, methods, sorted(cells, key=group_key)
+
+
+def group_key(group):
+    """Sort key of a (scene, regime) group: by scene, then free flight, impact, contact."""
     order = ["free_flight", "impact", "contact"]
-    groups = sorted(cells, key=lambda k: (k[0], order.index(k[1]) if k[1] in order else 9))
-    return cells, methods, groups
+    scene, regime = group
+    return scene, order.index(regime) if regime in order else len(order)
 
 
 def steps_table(run_sets):
-    """The time per step table of docs/performance.md, in Markdown (ns; three significant
-    digits, at least one decimal below 100 ns), from one or more step_bench runs (one
+    """The time per step table of docs/performance.md, in Markdown (ns; one decimal below
+    100 ns, none above), from one or more step_bench runs (one
     load_runs result each): a cell is the run's median, or the range "min–max" of the runs'
     medians. None without step_bench runs."""
     tables = [step_cells(runs) for runs in run_sets]
     tables = [t for t in tables if t[0]]
     if not tables:
         return None
-    methods, groups = [], []
-    for _, ms, gs in tables:
+    methods = []
+    for _, ms, _ in tables:
         methods += [m for m in ms if m not in methods]
-        groups += [g for g in gs if g not in groups]
+    groups = sorted({g for _, _, gs in tables for g in gs}, key=group_key)
 
     def fmt(ns):
         return f"{ns:.1f}" if ns < 100 else f"{ns:.0f}"
