@@ -331,6 +331,45 @@ TEST(LemkeLcp, FixedBoundNeverAllocates) {
       std::logic_error);
 }
 
+// reserve(n) sizes the dynamic workspace ahead: solves of size ≤ n then allocate nothing (z of
+// the right size is the caller's); without it the first solve grows the workspace.
+TEST(LemkeLcp, ReserveSizesTheDynamicWorkspaceAhead) {
+  const problem p = cat::delassus_spd(20, 21);
+  const problem small = cat::delassus_spd(7, 8);
+  Eigen::VectorXd z(20), zs(7);
+  {
+    const lemke fresh;
+    EXPECT_THROW(
+        {
+          const no_heap guard;
+          fresh.solve(p.M, p.q, z);
+        },
+        std::logic_error)
+        << "an unreserved dynamic Lemke grows its workspace on its first solve";
+  }
+  const lemke solver;
+  solver.reserve(20);
+  solver.reserve(5);  // never shrinks
+  nsts::lcp_report r, rs;
+  {
+    const no_heap guard;
+    z.setZero();
+    r = solver.solve(p.M, p.q, z);
+    zs.setZero();
+    rs = solver.solve(small.M, small.q, zs);
+  }
+  EXPECT_EQ(r.status, lcp_status::solved);
+  EXPECT_TRUE(is_solution(p.M, p.q, z, 1e-10));
+  EXPECT_EQ(rs.status, lcp_status::solved);
+  EXPECT_TRUE(is_solution(small.M, small.q, zs, 1e-10));
+  // The same answer as a solver that grew on its own.
+  Eigen::VectorXd z2;
+  EXPECT_EQ(lemke{}.solve(p.M, p.q, z2).status, lcp_status::solved);
+  EXPECT_EQ(z, z2);
+  EXPECT_THROW(solver.reserve(-1), std::invalid_argument);
+  nsts::lemke_lcp<6>{}.reserve(100);  // a fixed bound has no workspace: nothing to do
+}
+
 TEST(LemkeLcp, WarmStart) {
   const lemke solver;
   const problem p = cat::delassus_spd(50, 550);

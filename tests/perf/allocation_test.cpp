@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 namespace nsts_perf_eigen {
 [[noreturn]] inline void assertion_failed(const char* what, const char* file, int line) {
@@ -278,12 +279,14 @@ TEST(NoAllocation, HalfExplicitRkMoreauFixedSizes) {
   });
 }
 
-// Dynamic sizes: the workspaces are sized on the first step and grow the first time a new
-// active-set size occurs (the extraction's z of that size, Lemke's capacity); after that,
-// nothing. Each case runs a trajectory, then the same trajectory again with the same stepper:
-// the second run meets no new size and must not allocate at all (every step, the first one
-// included, also under Eigen's guard). The first run's later allocations (one workspace per
-// LCP, its z per active-set size, Lemke's capacity growing to the largest one) are reported.
+// Dynamic sizes: the step's vectors and operators are sized on the first step. Moreau–Jean,
+// its projection and adaptive_moreau (made of two Moreau–Jean steppers) size their LCP storage
+// for every active set at construction (the extraction's z of each size, Lemke's capacity), so
+// that no later step allocates, in the first run too (asserted). The RK hybrids' event
+// machinery still grows the first time a new active-set size occurs (reported). Each case runs
+// a trajectory, then the same trajectory again with the same stepper: the second run meets no
+// new size and must not allocate at all (every step, the first one included, also under
+// Eigen's guard).
 struct dynamic_counts {
   allocation_count first, again;
 };
@@ -382,9 +385,22 @@ TEST(Allocation, DynamicSizes) {
     EXPECT_EQ(r->again.first_step_malloc + r->again.later_malloc, 0);
     EXPECT_EQ(r->again.first_step_new + r->again.later_new, 0);
   }
-  // A 1×1 problem has one size: with scalar_lcp nothing grows after the first step.
-  EXPECT_EQ(b.first.later_malloc, 0);
-  EXPECT_EQ(b.first.later_new, 0);
+  // The Moreau–Jean family allocates on its first step only, through bounces, accumulations
+  // and contact with every backend here (Lemke reserved at construction, scalar_lcp).
+  const std::pair<const dynamic_counts*, const char*> strict[] = {
+      {&a, "moreau_jean, ball (lemke)"},
+      {&b, "moreau_jean, ball (scalar_lcp)"},
+      {&c, "moreau_jean, loaded oscillator"},
+      {&d, "moreau_jean, three balls"},
+      {&e, "moreau_jean_projected, ball"},
+      {&l, "adaptive_moreau, ball"},
+      {&m, "adaptive_moreau, loaded oscillator"},
+      {&n, "adaptive_moreau, three balls"}};
+  for (const auto& [r, what] : strict) {
+    EXPECT_GE(r->first.contact_steps, 1) << what;
+    EXPECT_EQ(r->first.later_malloc, 0) << what << ": only the first step allocates";
+    EXPECT_EQ(r->first.later_new, 0) << what;
+  }
 }
 
 // The bead column (the sparse path: sparse M⁻¹H and W, the LCP solved in place on the active

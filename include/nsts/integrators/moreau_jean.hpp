@@ -90,6 +90,14 @@ struct moreau_jean_parameters {
 /// was and is reported in the step_result. Bad input (h ≤ 0, θ or γ outside [0, 1], sizes,
 /// non-finite state) throws nsts::invalid_argument naming the parameter.
 ///
+/// **Memory.** Compile-time sizes never touch the heap. With run-time sizes the step's vectors
+/// and the LTI operators are sized on the first step; the LCP's work storage (the extracted
+/// sub-problem for every active-set size, and the backend's workspace when it has a
+/// `reserve`) is sized at construction for all m contacts active at once — about 12·m² bytes,
+/// and 24·m² more for the default dynamic Lemke backend, next to W's 8·m² — so that, with an
+/// LTI model and a backend that allocates nothing beyond its reserve (lemke_lcp, scalar_lcp;
+/// tests/perf/allocation_test.cpp), no step after the first allocates.
+///
 /// @tparam Model a mechanical_system. @tparam Backend an LCP backend (lcp_backend.hpp); the
 ///   default follows from the model's contact count.
 template <class Model, class Backend = default_lcp_backend_t<Model>>
@@ -115,6 +123,11 @@ class moreau_jean {
     detail::require(p_.newton_max_iterations >= 1, "newton_max_iterations",
                     p_.newton_max_iterations, "must be >= 1");
     P_.setZero(model_.contacts());
+    // The dense path's LCP storage for every active set, now rather than at its first
+    // occurrence in a run (see **Memory**); the sparse path solves in place.
+    if constexpr (!fixed_sizes && !sparse) {
+      detail::reserve_active_lcp(backend_, ws_.lcp, model_.contacts());
+    }
   }
 
   const Model& model() const noexcept { return model_; }

@@ -51,6 +51,17 @@ class moreau_jean_projected {
       MinvG_ = sys.inertia().solve(q0, sys.constraints().jacobian());
       W0_ = sys.constraints().jacobian().transpose() * MinvG_;
     }
+    // Run-time sizes: the projection's work storage for all m contacts active at once, now
+    // (as moreau_jean's, see its **Memory**), so that with a constant metric and a backend
+    // with `reserve` no step after the first allocates.
+    if constexpr (!fixed_sizes) {
+      const Eigen::Index m = base_.model().contacts();
+      ws_.g.resize(m);
+      ws_.dtau.resize(m);
+      ws_.tau.resize(m);
+      ws_.active.resize(m);
+      detail::reserve_active_lcp(backend_, ws_.lcp, m);
+    }
   }
 
   const Model& model() const noexcept { return base_.model(); }

@@ -8,7 +8,10 @@
 ///   resizable vector `z`: on entry `z` may hold a warm start (size n) or be empty, on exit it
 ///   holds the backend's answer, always finite. The report's status says whether it is a
 ///   solution (`solved` means the scaled natural-map residual of lcp_result.hpp is within the
-///   backend's tolerance); failure is reported, never thrown.
+///   backend's tolerance); failure is reported, never thrown;
+/// - optionally, `b.reserve(n)` (const): sizes a grow-only workspace for problems up to n, so
+///   that no later solve of at most that size allocates. The dense Moreau–Jean steppers call it
+///   at construction with the model's contact count (lemke_lcp has it).
 /// Models: scalar_lcp (n = 1, closed form), enumerative_lcp (exact for a few contacts),
 /// lemke_lcp (pivoting), block_pivoting_lcp (pivoting, dense or sparse), pgs_lcp and
 /// sparse_pgs_lcp (PSOR), newton_lcp (semismooth Newton). A backend used on a sparse scene also

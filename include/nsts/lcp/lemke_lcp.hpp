@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nsts/core/errors.hpp>
 #include <nsts/core/types.hpp>
 #include <nsts/lcp/lcp_result.hpp>
 #include <type_traits>
@@ -47,11 +48,13 @@ struct lemke_no_workspace {};
 /// bounded Eigen types on the stack (`MaxRows = MaxN`; about `24·MaxN²` bytes, the tableau's
 /// `8·MaxN·(2·MaxN + 2)` of them, which Eigen's `EIGEN_STACK_ALLOCATION_LIMIT` of 128 KiB caps at
 /// `MaxN ≤ 90`; use `nsts::dynamic` beyond). A dynamic one keeps them in a grow-only workspace
-/// (a `mutable` member, sized for the largest `n` solved so far, its *capacity* `c`: about
-/// `24·c²` bytes held until the object is destroyed), so that `solve` allocates only when `n`
-/// exceeds every earlier size, and not at all on a time-stepping scheme's sequence of active
-/// sets of varying size once the largest has been seen. (The caller's `z` is resized to `n`: a
-/// plain vector of another size reallocates, the caller's own allocation.) Because of that
+/// (a `mutable` member, sized for the largest `n` solved or reserved so far, its *capacity* `c`:
+/// about `24·c²` bytes held until the object is destroyed), so that `solve` allocates only when
+/// `n` exceeds every earlier size, and not at all on a time-stepping scheme's sequence of active
+/// sets of varying size once the largest has been seen; `reserve(n)` sets the capacity ahead
+/// (the Moreau–Jean steppers reserve the model's contact count at construction). (The caller's
+/// `z` is resized to `n`: a plain vector of another size reallocates, the caller's own
+/// allocation.) Because of that
 /// workspace, a `lemke_lcp` object must not be used by two threads at once, `const` though
 /// `solve` is: give each thread its own copy (a copy copies the workspace).
 ///
@@ -133,6 +136,22 @@ struct lemke_lcp {
     const Eigen::Index automatic = std::max<Eigen::Index>(8192, 100 * (n + 1));
     return automatic > std::numeric_limits<int>::max() ? std::numeric_limits<int>::max()
                                                        : static_cast<int>(automatic);
+  }
+
+  /// Sizes the workspace for problems of size up to `n` now, so that no later solve of at most
+  /// that size allocates (dynamic `MaxN`: its capacity grows to `n`, about `24·n²` bytes, and
+  /// never shrinks). A fixed `MaxN` has no workspace: nothing to do. Throws
+  /// std::invalid_argument for n < 0.
+  void reserve(Eigen::Index n) const {
+    detail::require(n >= 0, "n", static_cast<double>(n), "must be >= 0");
+    if constexpr (MaxN == dynamic) {
+      detail::lemke_workspace& ws = workspace_;
+      if (n > ws.capacity) {
+        ws.reals.resize(heap_frame::reals(n));
+        ws.indices.resize(heap_frame::indices(n));
+        ws.capacity = n;
+      }
+    }
   }
 
   /// Solves `w = W z + q, 0 ≤ z ⊥ w ≥ 0`. `z` may hold a warm start (size n) or be empty; it is
@@ -245,12 +264,8 @@ struct lemke_lcp {
   /// first when `n` exceeds its capacity (the only allocation of a solve).
   auto frame(Eigen::Index n) const {
     if constexpr (MaxN == dynamic) {
+      reserve(n);
       detail::lemke_workspace& ws = workspace_;
-      if (n > ws.capacity) {
-        ws.reals.resize(heap_frame::reals(n));
-        ws.indices.resize(heap_frame::indices(n));
-        ws.capacity = n;
-      }
       return heap_frame(ws.reals.data(), ws.indices.data(), n);
     } else {
       return stack_frame(n);

@@ -10,6 +10,7 @@
 #include <nsts/core/types.hpp>
 #include <nsts/lcp/lcp_result.hpp>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace nsts::detail {
@@ -20,8 +21,8 @@ namespace nsts::detail {
 /// - A run-time bound (`MaxActive = dynamic`): grow-only buffers, sized to the full contact
 ///   count the first time they are needed; the sub-problem is a view of their top-left
 ///   corner, and its z (which a backend resizes to |A|) is kept per active-set size (`z[k−1]`,
-///   allocated the first time k contacts are active). Once every size that occurs has
-///   occurred, a solve allocates nothing here.
+///   allocated the first time k contacts are active, or by reserve()). Once every size that
+///   occurs has occurred, a solve allocates nothing here.
 template <int MaxActive>
 struct active_lcp_workspace {
   static constexpr bool grow_only = MaxActive == dynamic;
@@ -29,7 +30,41 @@ struct active_lcp_workspace {
   bounded_matrix<MaxActive> W;
   bounded_vector<MaxActive> b;
   std::conditional_t<grow_only, std::vector<Eigen::VectorXd>, bounded_vector<MaxActive>> z;
+
+  /// Sizes the buffers for `m` contacts, every active-set size 1 … m included (grow-only: about
+  /// 12·m² bytes), so that no solve on them allocates here. Nothing to do for a compile-time
+  /// bound.
+  void reserve(Eigen::Index m) {
+    if constexpr (grow_only) {
+      if (idx.size() < m) idx.resize(m);
+      if (W.rows() < m) W.resize(m, m);
+      if (b.size() < m) b.resize(m);
+      if (static_cast<Eigen::Index>(z.size()) < m) z.resize(static_cast<std::size_t>(m));
+      for (Eigen::Index k = 1; k <= m; ++k) {
+        Eigen::VectorXd& zk = z[static_cast<std::size_t>(k - 1)];
+        if (zk.size() != k) zk.resize(k);
+      }
+    } else {
+      static_cast<void>(m);
+    }
+  }
 };
+
+template <class B, class = void>
+struct has_lcp_reserve : std::false_type {};
+template <class B>
+struct has_lcp_reserve<B, std::void_t<decltype(std::declval<const B&>().reserve(Eigen::Index{}))>>
+    : std::true_type {};
+
+/// Sizes the LCP work storage of a stepper for `m` contacts active at once: the extraction
+/// `ws` and, when the backend has one (an optional `reserve(n) const` of the LcpBackend
+/// concept), the backend's workspace. After it, a step's LCP allocates nothing.
+template <int MaxActive, class Backend>
+void reserve_active_lcp(const Backend& backend, active_lcp_workspace<MaxActive>& ws,
+                        Eigen::Index m) {
+  ws.reserve(m);
+  if constexpr (has_lcp_reserve<Backend>::value) backend.reserve(m);
+}
 
 /// Solves `0 ≤ W_AA z_A + b_A ⊥ z_A ≥ 0` on the contacts with `active(α) != 0`, writes the full
 /// vector `z` (zero off A; on entry `z` holds the previous answer, used as a warm start), and
