@@ -54,9 +54,9 @@ struct lemke_no_workspace {};
 /// sets of varying size once the largest has been seen; `reserve(n)` sets the capacity ahead
 /// (the Moreau–Jean steppers reserve the model's contact count at construction). (The caller's
 /// `z` is resized to `n`: a plain vector of another size reallocates, the caller's own
-/// allocation.) Because of that
-/// workspace, a `lemke_lcp` object must not be used by two threads at once, `const` though
-/// `solve` is: give each thread its own copy (a copy copies the workspace).
+/// allocation.) Because of that workspace, a `lemke_lcp` object must not be used by two threads
+/// at once, `const` though `solve` is: give each thread its own copy (a copy copies the
+/// workspace).
 ///
 /// **Anti-cycling.** Lexicographic minimum ratio test: among the rows with a positive entry `aᵢ`
 /// in the entering column, the leaving row minimises lexicographically the row `(bᵢ, (B⁻¹)ᵢ)/aᵢ`
