@@ -279,16 +279,17 @@ TEST(NoAllocation, HalfExplicitRkMoreauFixedSizes) {
   });
 }
 
-// Dynamic sizes: the step's vectors and operators are sized on the first step. Moreau–Jean,
-// its projection and adaptive_moreau (made of two Moreau–Jean steppers) size their LCP storage
-// for every active set at construction (the extraction's z of each size, Lemke's capacity), so
-// that no later step allocates, in the first run too (asserted). The RK hybrids' event
-// machinery still grows the first time a new active-set size occurs (reported). Each case runs
-// a trajectory, then the same trajectory again with the same stepper: the second run meets no
-// new size and must not allocate at all (every step, the first one included, also under
-// Eigen's guard).
+// Dynamic sizes: the step's vectors and operators are sized on the first step at the latest.
+// Moreau–Jean, its projection and adaptive_moreau (made of two Moreau–Jean steppers) size their
+// LCP storage for every active set at construction (the extraction's z of each size, Lemke's
+// capacity); the RK hybrids size their storage at construction, for every closed-set size (the
+// closed operator and the stage system as views of storage for all contacts closed). No later
+// step allocates, in the first run too (asserted). Each case runs a trajectory, then the same
+// trajectory again with the same stepper: the second run must not allocate at all (every step,
+// the first one included, also under Eigen's guard).
 struct dynamic_counts {
   allocation_count first, again;
+  allocation_count fresh_guarded;  // a fresh stepper under Eigen's guard from its first step
 };
 
 template <class Make>
@@ -306,9 +307,7 @@ dynamic_counts dynamic_run(Make make, const typename std::invoke_result_t<Make>:
   EXPECT_FALSE(guarded.eigen_guard_fired)
       << "Eigen's no-malloc guard fired on the third run, step " << guarded.steps;
   auto fresh = make();
-  const allocation_count g = count_allocations(fresh, x0, h, steps, true);
-  EXPECT_TRUE(g.eigen_guard_fired) << "a fresh dynamic stepper stepped without Eigen heap";
-  EXPECT_EQ(g.steps, 0) << "the guard fires on the first step (the workspace is sized there)";
+  d.fresh_guarded = count_allocations(fresh, x0, h, steps, true);
   return d;
 }
 
@@ -365,6 +364,14 @@ TEST(Allocation, DynamicSizes) {
       [&] { return nsts::half_explicit_rk_moreau<ball_t, nsts::classical_rk4>(ball); }, ball0,
       1e-3, 4000);
   report(k, "half_explicit rk4, ball");
+  // Three balls: closed sets of every size 0 … 3 in turn, and LCPs on several contacts.
+  const auto o = dynamic_run([&] { return nsts::rk_moreau<balls_t, nsts::radau_iia_5>(balls); },
+                             balls0, 1e-3, 3000);
+  report(o, "rk_moreau radau5, three balls");
+  const auto p = dynamic_run(
+      [&] { return nsts::half_explicit_rk_moreau<balls_t, nsts::heun>(balls); }, balls0, 1e-3,
+      3000);
+  report(p, "half_explicit heun, three balls");
   // Adaptive: h changes at almost every accepted step (new LTI operators in both inner
   // steppers), the attempts copy the state; 400 accepted steps go through the bounces and the
   // accumulation onto the ground.
@@ -380,26 +387,51 @@ TEST(Allocation, DynamicSizes) {
                              1e-3, 400);
   report(n, "adaptive_moreau, three balls");
   for (const auto* r : {&l, &m, &n}) EXPECT_GE(r->first.contact_steps, 1);
-  for (const auto* r : {&a, &b, &c, &d, &e, &f, &g, &i, &j, &k, &l, &m, &n}) {
-    EXPECT_GT(r->first.first_step_malloc, 0) << "the workspaces are sized on the first step";
-    EXPECT_EQ(r->again.first_step_malloc + r->again.later_malloc, 0);
-    EXPECT_EQ(r->again.first_step_new + r->again.later_new, 0);
-  }
-  // The Moreau–Jean family allocates on its first step only, through bounces, accumulations
-  // and contact with every backend here (Lemke reserved at construction, scalar_lcp).
-  const std::pair<const dynamic_counts*, const char*> strict[] = {
-      {&a, "moreau_jean, ball (lemke)"},
-      {&b, "moreau_jean, ball (scalar_lcp)"},
-      {&c, "moreau_jean, loaded oscillator"},
-      {&d, "moreau_jean, three balls"},
-      {&e, "moreau_jean_projected, ball"},
-      {&l, "adaptive_moreau, ball"},
-      {&m, "adaptive_moreau, loaded oscillator"},
-      {&n, "adaptive_moreau, three balls"}};
-  for (const auto& [r, what] : strict) {
+  using labelled = std::pair<const dynamic_counts*, const char*>;
+  const labelled moreau[] = {{&a, "moreau_jean, ball (lemke)"},
+                             {&b, "moreau_jean, ball (scalar_lcp)"},
+                             {&c, "moreau_jean, loaded oscillator"},
+                             {&d, "moreau_jean, three balls"},
+                             {&e, "moreau_jean_projected, ball"},
+                             {&l, "adaptive_moreau, ball"},
+                             {&m, "adaptive_moreau, loaded oscillator"},
+                             {&n, "adaptive_moreau, three balls"}};
+  const labelled hybrids[] = {{&f, "rk_moreau radau5, ball"},
+                              {&g, "half_explicit heun, ball"},
+                              {&i, "rk_moreau radau3, ball"},
+                              {&j, "rk_moreau lobatto4, ball"},
+                              {&k, "half_explicit rk4, ball"},
+                              {&o, "rk_moreau radau5, three balls"},
+                              {&p, "half_explicit heun, three balls"}};
+  // Every case allocates on its first step only, through bounces, accumulations and contact
+  // with every backend here (Lemke reserved at construction, scalar_lcp), and not at all again.
+  const auto first_step_only = [](const labelled& entry) {
+    const auto& [r, what] = entry;
     EXPECT_GE(r->first.contact_steps, 1) << what;
     EXPECT_EQ(r->first.later_malloc, 0) << what << ": only the first step allocates";
     EXPECT_EQ(r->first.later_new, 0) << what;
+    EXPECT_EQ(r->again.first_step_malloc + r->again.later_malloc, 0) << what;
+    EXPECT_EQ(r->again.first_step_new + r->again.later_new, 0) << what;
+  };
+  // The Moreau–Jean family sizes the rest of its step (W, the iteration matrix) on the first
+  // step: a fresh stepper trips Eigen's guard there.
+  for (const auto& entry : moreau) {
+    first_step_only(entry);
+    const auto& [r, what] = entry;
+    EXPECT_GT(r->first.first_step_malloc, 0) << what;
+    EXPECT_TRUE(r->fresh_guarded.eigen_guard_fired) << what;
+    EXPECT_EQ(r->fresh_guarded.steps, 0) << what << ": the guard fires on the first step";
+  }
+  // The RK hybrids size everything at construction: their first step allocates nothing
+  // either, and a fresh stepper runs the whole trajectory under Eigen's guard.
+  for (const auto& entry : hybrids) {
+    first_step_only(entry);
+    const auto& [r, what] = entry;
+    EXPECT_EQ(r->first.first_step_malloc, 0) << what;
+    EXPECT_EQ(r->first.first_step_new, 0) << what;
+    EXPECT_FALSE(r->fresh_guarded.eigen_guard_fired)
+        << what << ": Eigen's guard fired at step " << r->fresh_guarded.steps;
+    EXPECT_EQ(r->fresh_guarded.steps, r->first.steps) << what;
   }
 }
 
@@ -438,6 +470,8 @@ TEST(Allocation, BeadColumnSparsePath) {
     EXPECT_EQ(last, p.beads) << "the column must end at rest on every contact";
   }
   EXPECT_GT(a.first.first_step_malloc, 0) << "the workspaces are sized on the first step";
+  EXPECT_TRUE(a.fresh_guarded.eigen_guard_fired);
+  EXPECT_EQ(a.fresh_guarded.steps, 0) << "the guard fires on the first step";
   EXPECT_EQ(a.first.later_malloc, 0) << "only the first step allocates";
   EXPECT_EQ(a.first.later_new, 0);
   EXPECT_EQ(a.again.first_step_malloc + a.again.later_malloc, 0);

@@ -45,7 +45,11 @@ class half_explicit_rk_moreau final : public detail::rk_event_stepper<Model, Bac
   explicit half_explicit_rk_moreau(Model model, const rk_moreau_parameters& p = {},
                                    Backend backend = {})
       : base(std::move(model), p, std::move(backend), Tableau::order,
-             stages_type::needs_start_acceleration) {}
+             stages_type::needs_start_acceleration) {
+    if constexpr (!base::ops_type::fixed_sizes) {
+      stages_.reserve(this->model().dofs(), this->model().contacts());
+    }
+  }
 
  private:
   step_status integrate_stages(const typename base::ops_type& ops, const rk_moreau_parameters& p,

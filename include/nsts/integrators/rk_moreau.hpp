@@ -63,11 +63,14 @@ namespace nsts {
 /// of closed contacts at the end of the step. The stepper remembers its closed set between
 /// steps (re-derived by the closing rule when the state passed in is not the one it returned).
 ///
-/// Heap: none with compile-time sizes. With run-time sizes the stepper keeps its work vectors
-/// and matrices and reuses them, so a step allocates only where it first meets a size (its
-/// first steps, its first event location and window, a new number of closed contacts), plus
-/// whatever the model's policies (user callables returning new vectors) and the LCP backend
-/// allocate themselves.
+/// Heap: none with compile-time sizes. With run-time sizes the constructor sizes every work
+/// vector and matrix for n degrees of freedom and any k ≤ m closed contacts, and no step
+/// allocates, the first one included, beyond what the model's policies (user callables
+/// returning new vectors, a configuration-dependent inertia's solve) and the LCP backend
+/// allocate themselves (lemke_lcp and scalar_lcp: nothing; the former is reserved for m
+/// contacts). Memory: the stage system's s(n + m) × s(n + m) matrix, factorized in place (the
+/// size it has when all m contacts are closed), n × m and m × m matrices, and vectors of
+/// O(s·m·(n + m)) entries in all for the closed-set sizes 0 … m.
 ///
 /// @tparam Model a mechanical_system. @tparam Tableau a tableau of tableaux.hpp (any tableau
 ///   works; the collocation methods radau_iia_3/5, lobatto_iiia_2/4/6 are the intended ones).
@@ -84,7 +87,11 @@ class rk_moreau final : public detail::rk_event_stepper<Model, Backend> {
   /// Validates `p` (nsts::invalid_argument naming the parameter).
   explicit rk_moreau(Model model, const rk_moreau_parameters& p = {}, Backend backend = {})
       : base(std::move(model), p, std::move(backend), Tableau::order,
-             stages_type::needs_start_acceleration) {}
+             stages_type::needs_start_acceleration) {
+    if constexpr (!base::ops_type::fixed_sizes) {
+      stages_.reserve(this->model().dofs(), this->model().contacts());
+    }
+  }
 
  private:
   step_status integrate_stages(const typename base::ops_type& ops, const rk_moreau_parameters& p,

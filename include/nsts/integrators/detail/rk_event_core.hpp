@@ -2,9 +2,8 @@
 /// @file
 /// Algorithm 1 of Acary (2012) — event capturing with critical windows — shared by rk_moreau
 /// (fully implicit stages) and half_explicit_rk_moreau (explicit stages). The vectors of a step
-/// come from a work_storage: kept and reused with run-time sizes, so that a step allocates
-/// nothing once the sizes it meets (the closed set's among them) have occurred; locals with
-/// compile-time sizes.
+/// come from a work_storage: kept with run-time sizes, sized at construction for every
+/// closed-set size (reserve), so that no step allocates; locals with compile-time sizes.
 
 #include <algorithm>
 #include <cmath>
@@ -80,6 +79,7 @@ class rk_event_stepper {
     multiplier_.setZero(m);
     lambda_scale_.setZero(m);
     impulse_.setZero(m);
+    if constexpr (!ops_type::fixed_sizes) reserve();
   }
 
   const Model& model() const noexcept { return ops_.model(); }
@@ -266,6 +266,50 @@ class rk_event_stepper {
     index_list idx;
     rk_step_output<ops_type> out, probe_out;
   };
+
+  // Run-time sizes: a step's vectors at their sizes, and those of each closed-set size
+  // k = 0 … m (O(m·(n + m)) entries), so that later steps find them sized.
+  void reserve() {
+    const Eigen::Index n = ops_.dofs();
+    const Eigen::Index m = ops_.contacts();
+    const auto size_acceleration = [n](Eigen::Index k, acceleration_type& a) {
+      a.a.resize(n);
+      a.lambda.resize(k);
+    };
+    const auto size_output = [&](Eigen::Index k, rk_step_output<ops_type>& o) {
+      o.q.resize(n);
+      o.v.resize(n);
+      size_acceleration(k, o.end);
+    };
+    workspace& s = ws_.kept();
+    for (state_type* x : {&s.cur, &s.xa, &s.xb}) {
+      x->q.resize(n);
+      x->v.resize(n);
+    }
+    for (contact_mask* x : {&s.I, &s.E, &s.forced, &s.active}) x->resize(m);
+    for (contact_vector* x : {&s.lam, &s.lam_scale, &s.lam_eps, &s.impulse, &s.P, &s.g, &s.U,
+                              &s.level, &s.phi, &s.pred, &s.Ua, &s.U0, &s.U1}) {
+      x->resize(m);
+    }
+    for (probe* p : {&s.lo, &s.hi, &s.prev, &s.trial}) {
+      p->q.resize(n);
+      p->v.resize(n);
+      p->phi.resize(m);
+    }
+    sized_.reserve(m, [&](Eigen::Index k, sized_workspace& z) {
+      z.idx.resize(k);
+      size_output(k, z.out);
+      size_output(k, z.probe_out);
+    });
+    for (cache_entry& e : cache_) {
+      e.q.resize(n);
+      e.v.resize(n);
+      e.key.resize(m);
+      e.acc.reserve(m, size_acceleration);
+    }
+    last_q_.resize(n);
+    last_v_.resize(n);
+  }
 
   void check_input(const state_type& x, double h) const {
     require_positive("h", h);

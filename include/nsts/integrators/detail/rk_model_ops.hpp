@@ -6,13 +6,16 @@
 /// Moreau step across a critical window with a given set of active contacts.
 ///
 /// The operations write their results into the caller's objects and take their intermediate
-/// vectors and matrices from a work_storage: kept and reused with run-time sizes (nothing is
-/// allocated once the sizes met have occurred), locals with compile-time sizes.
+/// vectors and matrices from a work_storage: kept, sized at construction and reused with
+/// run-time sizes (no step allocates), locals with compile-time sizes.
 ///
 /// Run-time sizes: a plain dynamic Eigen object reallocates whenever its size changes, and many
-/// of the hybrids' objects are sized by the number k of closed contacts (multipliers, the stage
-/// system, its factorization), which changes at windows. Those are kept once per k (per_size,
-/// sized_work_storage): an object allocates the first time its k occurs, never again.
+/// of the hybrids' objects are sized by the number k of closed contacts, which changes at
+/// windows. Vectors of length O(n + k) are kept once per k (per_size, sized_work_storage), made
+/// and sized for every k = 0 … m at construction: O(m·(n + m)) entries. Matrices sized by k
+/// (the closed operator's, the stage system and its factorization) are views of storage sized
+/// once for all m contacts closed, factorized in place; k-sized storage for every k would hold
+/// O(n·m²) and more.
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -58,6 +61,11 @@ class work_storage {
       return (kept_.*member);
     }
   }
+  /// The kept W, to size its members ahead (run-time sizes only).
+  W& kept() {
+    static_assert(!Local, "compile-time sizes keep nothing");
+    return kept_;
+  }
 
  private:
   std::conditional_t<Local, char, W> kept_{};
@@ -77,6 +85,13 @@ class per_size {
       return many_[static_cast<std::size_t>(k)];
     }
   }
+  /// Makes the T of every k = 0 … `last` and calls `size(k, T&)` on each, so that they can be
+  /// sized ahead (run-time sizes only).
+  template <class F>
+  void reserve(Eigen::Index last, F size) {
+    static_assert(!Single, "bounded objects need no reserve");
+    for (Eigen::Index k = 0; k <= last; ++k) size(k, (*this)(k));
+  }
 
  private:
   std::conditional_t<Single, T, char> one_{};
@@ -95,6 +110,12 @@ class sized_work_storage {
     } else {
       return (kept_(k).*member);
     }
+  }
+  /// The W of every k = 0 … `last`, passed to `size(k, W&)` (see per_size::reserve).
+  template <class F>
+  void reserve(Eigen::Index last, F size) {
+    static_assert(!Local, "compile-time sizes keep nothing");
+    kept_.reserve(last, size);
   }
 
  private:
@@ -138,6 +159,7 @@ class rk_model_ops {
   rk_model_ops(Model model, Backend backend)
       : model_(std::move(model)), backend_(std::move(backend)) {
     if constexpr (force_load_is_constant<force_type>()) load_ = model_.force().load(0.0);
+    if constexpr (!fixed_sizes) reserve();
   }
 
   const Model& model() const noexcept { return model_; }
@@ -254,9 +276,9 @@ class rk_model_ops {
       const cvec c = curvature(q, v);
       for (Eigen::Index k = 0; k < idx.size(); ++k) rhs(k) -= c(idx(k));
     }
-    lambda = op.llt.solve(rhs);
+    op.solve(rhs, lambda);
     a = MiF;
-    a.noalias() += op.MiG * lambda;
+    a.noalias() += op.mig() * lambda;
     return lambda.allFinite() && a.allFinite();
   }
 
@@ -331,8 +353,8 @@ class rk_model_ops {
       if (!op.ok) return step_status::projection_failed;
       gap(q, c);
       entries(c, idx, ci);
-      y = op.llt.solve(ci);
-      q.noalias() -= op.MiG * y;
+      op.solve(ci, y);
+      q.noalias() -= op.mig() * y;
     } else {
       bool converged = false;
       for (int it = 0; it < p.projection_max_iterations; ++it) {
@@ -346,8 +368,8 @@ class rk_model_ops {
         }
         const closed_operator& op = closed(q, idx);
         if (!op.ok) return step_status::projection_failed;
-        y = op.llt.solve(ci);
-        q.noalias() -= op.MiG * y;
+        op.solve(ci, y);
+        q.noalias() -= op.mig() * y;
       }
       if (!converged) return step_status::projection_failed;
     }
@@ -355,8 +377,8 @@ class rk_model_ops {
     if (!op.ok) return step_status::projection_failed;
     local_velocity(q, v, c);
     entries(c, idx, ci);
-    y = op.llt.solve(ci);
-    v.noalias() -= op.MiG * y;
+    op.solve(ci, y);
+    v.noalias() -= op.mig() * y;
     return q.allFinite() && v.allFinite() ? step_status::success : step_status::non_finite;
   }
 
@@ -473,39 +495,112 @@ class rk_model_ops {
       out.noalias() = model_.inertia().mass(q) * x;
     }
   }
-  /// `out = G_I(q)`.
-  void closed_jacobian(const vec& q, const index_list& idx, gsub& out) const {
+  /// `out = G_I(q)` (a gsub, sized here, or a view of G_I's size).
+  template <class Out>
+  void closed_jacobian(const vec& q, const index_list& idx, Out&& out) const {
     const auto& G = jacobian(q);
     out.resize(G.rows(), idx.size());
     for (Eigen::Index k = 0; k < idx.size(); ++k) out.col(k) = G.col(idx(k));
   }
 
  private:
-  // M⁻¹G_I and the Cholesky factor of W = G_IᵀM⁻¹G_I; cached per closed set when M and G are
-  // constant (the last set of each size with run-time sizes, see per_size), recomputed at each
-  // q otherwise (into the same storage: G_I and W are kept too).
-  struct closed_operator {
+  // M⁻¹G_I and the Cholesky factor of W = G_IᵀM⁻¹G_I, for the closed set `idx`; cached when M
+  // and G are constant (the last closed set), recomputed at each q otherwise (into the same
+  // storage: G_I is kept too). Compile-time sizes: bounded objects of the set's size.
+  struct bounded_operator {
     gsub Gi, MiG;
     wsub W;
     Eigen::LLT<wsub> llt;
     bool ok = false;
-    index_list idx;  // the closed set it is for
+    index_list idx;
     bool valid = false;
+    const gsub& mig() const { return MiG; }
+    template <class R, class Y>
+    void solve(const R& r, Y& y) const {
+      y = llt.solve(r);
+    }
   };
+  // Run-time sizes: n × m and m × m storage sized once (reserve), of which the set's k columns
+  // and k × k block are used — factorized in place, the same Cholesky as Eigen::LLT (which
+  // would reallocate whenever k changes) — and the set in the first k entries of `set`.
+  struct stored_operator {
+    matrix_nm Gi, MiG;
+    matrix_mm L;
+    Eigen::Matrix<Eigen::Index, M, 1> set;
+    Eigen::Index k = 0;
+    bool ok = false;
+    bool valid = false;
+    auto mig() const { return MiG.leftCols(k); }
+    template <class R, class Y>
+    void solve(const R& r, Y& y) const {
+      y = r;
+      const auto Lk = L.topLeftCorner(k, k);
+      Lk.template triangularView<Eigen::Lower>().solveInPlace(y);
+      Lk.template triangularView<Eigen::Lower>().adjoint().solveInPlace(y);
+    }
+  };
+  using closed_operator = std::conditional_t<fixed_sizes, bounded_operator, stored_operator>;
 
   const closed_operator& closed(const vec& q, const index_list& idx) const {
-    closed_operator& op = cache_(idx.size());
-    if constexpr (constant_geometry) {
-      if (op.valid && op.idx.size() == idx.size() && op.idx == idx) return op;
+    closed_operator& op = cache_;
+    const Eigen::Index k = idx.size();
+    if constexpr (fixed_sizes) {
+      if constexpr (constant_geometry) {
+        if (op.valid && op.idx.size() == k && op.idx == idx) return op;
+      }
+      closed_jacobian(q, idx, op.Gi);
+      op.MiG = model_.inertia().solve(q, op.Gi);
+      op.W.noalias() = op.Gi.transpose() * op.MiG;
+      op.llt.compute(op.W);
+      op.ok = op.llt.info() == Eigen::Success;
+      op.idx = idx;
+    } else {
+      if constexpr (constant_geometry) {
+        if (op.valid && op.k == k && op.set.head(k) == idx) return op;
+      }
+      op.valid = false;
+      op.k = k;
+      auto Gi = op.Gi.leftCols(k);
+      auto MiG = op.MiG.leftCols(k);
+      auto W = op.L.topLeftCorner(k, k);
+      closed_jacobian(q, idx, Gi);
+      MiG = model_.inertia().solve(q, Gi);
+      W.noalias() = Gi.transpose() * MiG;
+      const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(W);  // in place: W holds the factor
+      op.ok = llt.info() == Eigen::Success;
+      op.set.head(k) = idx;
     }
-    closed_jacobian(q, idx, op.Gi);
-    op.MiG = model_.inertia().solve(q, op.Gi);
-    op.W.noalias() = op.Gi.transpose() * op.MiG;
-    op.llt.compute(op.W);
-    op.ok = op.llt.info() == Eigen::Success;
-    op.idx = idx;
     op.valid = true;
     return op;
+  }
+
+  // Run-time sizes: the scratch of every operation at its size (n, m, n×m, m×m; the LCPs' for
+  // all m contacts active at once), the closed operator's storage, and the vectors of each
+  // closed-set size k = 0 … m (O(m²) entries), so that no later step allocates.
+  void reserve() {
+    const Eigen::Index n = dofs();
+    const Eigen::Index m = contacts();
+    scratch& s = scratch_.kept();
+    for (vec* x : {&s.F, &s.MiF, &s.v, &s.vt, &s.qt, &s.dv, &s.r, &s.v_free, &s.v_next}) {
+      x->resize(n);
+    }
+    for (cvec* x : {&s.g, &s.U, &s.a, &s.z, &s.b, &s.c}) x->resize(m);
+    s.candidate.resize(m);
+    s.MiG.resize(n, m);
+    s.JiG.resize(n, m);
+    s.W.resize(m, m);
+    for (matrix_nn* x : {&s.Mq, &s.J, &s.Fq, &s.Fv}) x->resize(n, n);
+    s.lu = Eigen::PartialPivLU<matrix_nn>(n);
+    reserve_active_lcp(backend_, s.lcp, m);
+    cache_.Gi.resize(n, m);
+    cache_.MiG.resize(n, m);
+    cache_.L.resize(m, m);
+    cache_.set.resize(m);
+    sized_.reserve(m, [](Eigen::Index k, sized_scratch& z) {
+      z.li.resize(k);
+      z.y.resize(k);
+      z.idx.resize(k);
+    });
   }
 
   /// The intermediate results of the operations above (see work_storage); a member is used by
@@ -533,7 +628,7 @@ class rk_model_ops {
   std::conditional_t<force_load_is_constant<force_type>(), vec, char> load_{};
   mutable work_storage<scratch, fixed_sizes> scratch_;
   mutable sized_work_storage<sized_scratch, fixed_sizes> sized_;
-  mutable per_size<closed_operator, fixed_sizes> cache_;
+  mutable closed_operator cache_;
 };
 
 }  // namespace nsts::detail

@@ -6,9 +6,11 @@
 /// Their vectors and matrices come from a work_storage (kept and reused with run-time sizes).
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
 #include <nsts/integrators/detail/rk_model_ops.hpp>
@@ -40,6 +42,57 @@ constexpr std::array<double, T::stages> tableau_b_a() {
     r[static_cast<std::size_t>(j)] = sum;
   }
   return r;
+}
+
+/// LU factorization with partial pivoting of the square `A` in place, row j swapped with row
+/// `pivots(j)` at step j (the first largest entry of a column as pivot; a zero column is left
+/// as is, as in Eigen::PartialPivLU). Up to size 16 it is PartialPivLU's unblocked elimination
+/// (the same numbers); beyond, panels of 16 columns (the panel eliminated with its rows swapped
+/// in full, then U₁₂ = L₁₁⁻¹A₁₂ and A₂₂ −= L₂₁U₁₂), whose products Eigen runs from stack
+/// buffers up to a size of about 1000. Written for run-time sizes, where A is a view of storage
+/// kept for the largest size and PartialPivLU would reallocate its permutation at every change
+/// of size.
+template <class MatA, class Pivots>
+void lu_in_place(MatA&& A, Pivots&& pivots) {
+  constexpr Eigen::Index panel = 16;
+  const Eigen::Index n = A.rows();
+  for (Eigen::Index k = 0; k < n; k += panel) {
+    const Eigen::Index b = std::min(panel, n - k);
+    for (Eigen::Index j = k; j < k + b; ++j) {
+      const Eigen::Index below = n - j - 1;
+      Eigen::Index p = 0;
+      const double biggest = A.col(j).tail(n - j).cwiseAbs().maxCoeff(&p);
+      p += j;
+      pivots(j) = p;
+      if (biggest != 0.0) {
+        if (p != j) A.row(j).swap(A.row(p));
+        A.col(j).tail(below) /= A(j, j);
+      }
+      const Eigen::Index right = k + b - j - 1;  // the panel's columns right of j
+      if (below > 0 && right > 0) {
+        A.block(j + 1, j + 1, below, right).noalias() -=
+            A.col(j).tail(below) * A.row(j).segment(j + 1, right);
+      }
+    }
+    const Eigen::Index rest = n - k - b;
+    if (rest > 0) {
+      A.block(k, k, b, b).template triangularView<Eigen::UnitLower>().solveInPlace(
+          A.block(k, k + b, b, rest));
+      A.bottomRightCorner(rest, rest).noalias() -=
+          A.block(k + b, k, rest, b) * A.block(k, k + b, b, rest);
+    }
+  }
+}
+
+/// `x ← A⁻¹ x` with the factors and row swaps of lu_in_place (PartialPivLU's solve: the swaps,
+/// then the unit lower and the upper triangular solves).
+template <class MatLU, class Pivots, class Vec>
+void lu_solve_in_place(const MatLU& lu, const Pivots& pivots, Vec& x) {
+  for (Eigen::Index j = 0; j < lu.rows(); ++j) {
+    if (pivots(j) != j) std::swap(x(j), x(pivots(j)));
+  }
+  lu.template triangularView<Eigen::UnitLower>().solveInPlace(x);
+  lu.template triangularView<Eigen::Upper>().solveInPlace(x);
 }
 
 /// An acceleration and the multipliers of the closed contacts at one state.
@@ -91,6 +144,24 @@ class rk_implicit_stages {
   /// models only).
   static constexpr bool needs_start_acceleration = !Model::is_lti;
 
+  /// Run-time sizes: sizes a stage's vectors and matrices (n, n×n), the iteration matrix's
+  /// storage for m closed contacts and the Newton vectors of each closed-set size k = 0 … m
+  /// (O(s·m·(n + m)) entries, less than the matrix's s²(n + m)²) ahead.
+  void reserve(Eigen::Index n, Eigen::Index m) {
+    workspace& w = ws_.kept();
+    for (vec* x : {&w.Vi, &w.Qi, &w.Ki, &w.F, &w.RK}) x->resize(n);
+    for (matrix_nn* x : {&w.M0, &w.Fq, &w.Fv}) x->resize(n, n);
+    jac_key_.resize(m);
+    lu_data_.resize(s * (n + m), s * (n + m));
+    pivots_.resize(s * (n + m));
+    g_data_.resize(n, m);
+    sized_.reserve(m, [n](Eigen::Index k, sized_workspace& z) {
+      for (zvec* x : {&z.z, &z.R, &z.dz}) x->resize(s * (n + k));
+      z.li.resize(k);
+      z.Rl.resize(k);
+    });
+  }
+
   /// One step of length τ from `x` with the closed contacts `idx` (`key` the same set as a
   /// mask). `start` is the acceleration at `x` (used when needs_start_acceleration).
   step_status integrate(const ops_type& ops, const rk_moreau_parameters& p, const state_type& x,
@@ -127,7 +198,7 @@ class rk_implicit_stages {
         residual(ops, x, idx, tau, z, R, work);
         // dz = J⁻¹R, z −= dz: the numbers of z += J⁻¹(−R) (the solve is odd in its right-hand
         // side, rounding included) without a negated copy of R.
-        dz = lu_(k).solve(R);
+        solve(nz, R, dz);
         z -= dz;
         if (!dz.allFinite()) break;
         if constexpr (Model::is_lti) {
@@ -165,12 +236,11 @@ class rk_implicit_stages {
     auto&& M0 = ws_.get(&workspace::M0);
     auto&& Fq = ws_.get(&workspace::Fq);
     auto&& Fv = ws_.get(&workspace::Fv);
-    auto&& G0 = sized_.get(&sized_workspace::G, k);
-    auto&& J = sized_.get(&sized_workspace::J, k);
+    auto&& G0 = g_storage(k);
+    auto&& J = jacobian_storage(nz);
     ops.mass(x.q, M0);
     ops.force_jacobians(x.t, x.q, x.v, Fq, Fv, work);
     ops.closed_jacobian(x.q, idx, G0);
-    J.setZero(nz, nz);
     for (int i = 0; i < s; ++i) {
       for (int j = 0; j < s; ++j) {
         // n × n, of compile-time size N when N is fixed (GCC 12 reads a dynamic-size block's
@@ -185,7 +255,11 @@ class rk_implicit_stages {
         J.block(s * n + i * k, i * n, k, n) = G0.transpose();
       }
     }
-    lu_(k).compute(J);
+    if constexpr (ops_type::fixed_sizes) {
+      lu_.compute(J);
+    } else {
+      lu_in_place(J, pivots_.head(nz));
+    }
     jac_valid_ = true;
     jac_tau_ = tau;
     jac_key_ = key;
@@ -201,7 +275,7 @@ class rk_implicit_stages {
     auto&& Ki = ws_.get(&workspace::Ki);
     auto&& Fi = ws_.get(&workspace::F);
     auto&& RK = ws_.get(&workspace::RK);
-    auto&& Gi = sized_.get(&sized_workspace::G, k);
+    auto&& Gi = g_storage(k);
     auto&& li = sized_.get(&sized_workspace::li, k);
     auto&& Rl = sized_.get(&sized_workspace::Rl, k);
     R.resize(s * (n + k));
@@ -248,6 +322,36 @@ class rk_implicit_stages {
     }
   }
 
+  // Compile-time sizes: the iteration matrix (zeroed) and G_I as locals of the system's size,
+  // factorized by Eigen::PartialPivLU. Run-time sizes: views of storage for the largest closed
+  // set (reserve), the matrix factorized in place (lu_in_place), since PartialPivLU
+  // reallocates its permutation whenever the size changes.
+  auto jacobian_storage(Eigen::Index nz) {
+    if constexpr (ops_type::fixed_sizes) {
+      return jmat(jmat::Zero(nz, nz));
+    } else {
+      auto J = lu_data_.topLeftCorner(nz, nz);
+      J.setZero();
+      return J;
+    }
+  }
+  auto g_storage(Eigen::Index k) {
+    if constexpr (ops_type::fixed_sizes) {
+      return gsub();  // closed_jacobian sizes it
+    } else {
+      return g_data_.leftCols(k);
+    }
+  }
+  // dz = J⁻¹R with the factorization of the last build_jacobian (of size nz).
+  void solve(Eigen::Index nz, const zvec& R, zvec& dz) const {
+    if constexpr (ops_type::fixed_sizes) {
+      dz = lu_.solve(R);
+    } else {
+      dz = R;
+      lu_solve_in_place(lu_data_.topLeftCorner(nz, nz), pivots_.head(nz), dz);
+    }
+  }
+
   /// A stage's state, acceleration, force and residual (fixed-size copies of z's and R's
   /// segments: the stage arithmetic then stays fixed-size, inlined, for compile-time sizes), the
   /// parts of the iteration matrix.
@@ -259,14 +363,19 @@ class rk_implicit_stages {
   /// matrix, G_I, a stage's multipliers and their residual.
   struct sized_workspace {
     zvec z, R, dz;
-    jmat J;
-    gsub G;
     lsub li, Rl;
   };
 
-  // The factorization of the iteration matrix (per closed-set size with run-time sizes: it is
-  // still valid for (jac_tau_, jac_key_) only).
-  per_size<Eigen::PartialPivLU<jmat>, ops_type::fixed_sizes> lu_;
+  // The factorization of the iteration matrix, valid for (jac_tau_, jac_key_) only: Eigen's
+  // with compile-time sizes; with run-time sizes the factors in lu_data_ (s(n + m) square) and
+  // the row swaps in pivots_, and G_I in the first k columns of g_data_ (n × m).
+  using matrix_nm = typename ops_type::matrix_nm;
+  using pivot_vector = Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1>;
+  static constexpr bool fixed = ops_type::fixed_sizes;
+  std::conditional_t<fixed, Eigen::PartialPivLU<jmat>, char> lu_{};
+  std::conditional_t<fixed, char, Eigen::MatrixXd> lu_data_{};
+  std::conditional_t<fixed, char, pivot_vector> pivots_{};
+  std::conditional_t<fixed, char, matrix_nm> g_data_{};
   bool jac_valid_ = false;
   double jac_tau_ = 0.0;
   mask jac_key_;
@@ -293,6 +402,17 @@ class rk_explicit_stages {
   using state_type = typename ops_type::state_type;
   static constexpr int s = Tableau::stages;
   static constexpr bool needs_start_acceleration = true;
+
+  /// Run-time sizes: sizes the stage vectors (n) and the multipliers of each closed-set size
+  /// k = 0 … m ahead.
+  void reserve(Eigen::Index n, Eigen::Index m) {
+    workspace& w = ws_.kept();
+    for (auto* stage : {&w.K, &w.V}) {
+      for (vec& x : *stage) x.resize(n);
+    }
+    w.Qi.resize(n);
+    sized_.reserve(m, [](Eigen::Index k, sized_workspace& z) { z.lambda.resize(k); });
+  }
 
   step_status integrate(const ops_type& ops, const rk_moreau_parameters& /*p*/, const state_type& x,
                         const index_list& idx, const mask& /*key*/, double tau,
