@@ -68,9 +68,11 @@ namespace nsts {
 /// allocates, the first one included, beyond what the model's policies (user callables
 /// returning new vectors, a configuration-dependent inertia's solve) and the LCP backend
 /// allocate themselves (lemke_lcp and scalar_lcp: nothing; the former is reserved for m
-/// contacts). Memory: the stage system's s(n + m) × s(n + m) matrix, factorized in place (the
-/// size it has when all m contacts are closed), n × m and m × m matrices, and vectors of
-/// O(s·m·(n + m)) entries in all for the closed-set sizes 0 … m.
+/// contacts), and beyond the sizes where Eigen's blocked products keep their buffers on the
+/// stack (a stage system of size about 1000, a few hundred closed contacts; measured in
+/// docs/performance.md). Memory: the stage system's s(n + m) × s(n + m) matrix, factorized in
+/// place (the size it has when all m contacts are closed), n × m and m × m matrices, and
+/// vectors of O(s·m·(n + m)) entries in all for the closed-set sizes 0 … m.
 ///
 /// @tparam Model a mechanical_system. @tparam Tableau a tableau of tableaux.hpp (any tableau
 ///   works; the collocation methods radau_iia_3/5, lobatto_iiia_2/4/6 are the intended ones).
