@@ -5,7 +5,8 @@
 // BM_solve<Backend>/n: one cold solve (no warm start) of a random symmetric positive definite
 // Delassus problem W = Gᵀ M⁻¹ G of n contacts (the test catalogue's delassus_spd, planted
 // solution with half the contacts pressing). Counters: iterations (pivots, sweeps, Newton
-// steps, factorizations) and the shared residual of the answer. A backend that does not solve
+// steps, factorizations) and the shared residual of the answer (`residual` the data-relative
+// measure, `residual_scaled` the componentwise one). A backend that does not solve
 // the problem is reported with SkipWithError, never timed as if it had.
 //
 // BM_bead_rest/N: one step of a column of N beads resting on the ground (every contact active,
@@ -47,7 +48,9 @@ void time_solves(benchmark::State& state, const MatW& W, const Eigen::VectorXd& 
     return;
   }
   state.counters["iterations"] = rep.iterations;
-  state.counters["residual"] = nsts::lcp_residual(W, q, z).scaled;
+  const nsts::lcp_residual_value r = nsts::lcp_residual(W, q, z);
+  state.counters["residual"] = r.relative;
+  state.counters["residual_scaled"] = r.scaled;
 }
 
 template <class Backend>

@@ -4,18 +4,26 @@
 //   lcp_solve [--solver lemke|bpp|pgs|enumerative|newton|scalar] [--tol T] [--max-iter K]
 //             [--omega W] FILE
 //
-// FILE: the dimension n, then the n x n matrix M row by row, then the n entries of q, all
-// whitespace-separated. Prints z (one value per line, %.17g) on standard output and one status
-// line (status, iterations or pivots, residual) on standard error. Without --solver: the
-// library's default for a run-time size (closed form for n = 1, Lemke otherwise). Exit status
-// 0 when solved to tolerance, 1 when the backend reports failure, 2 on bad input.
+// FILE: the dimension n (1 ... 100000), then the n x n matrix M row by row, then the n entries
+// of q, all whitespace-separated. Prints z (one value per line, %.17g) on standard output and
+// one status line (status, iterations or pivots, the residuals of z) on standard error. Without
+// --solver: the library's default for a run-time size (closed form for n = 1, Lemke
+// otherwise). --tol T in (0, 1) is the tolerance of the library's acceptance rule (the
+// data-relative and the componentwise natural-map residuals both within T, docs/lcp.md);
+// --omega W in (0, 2); --max-iter K a positive integer. Exit status 0 when solved to
+// tolerance, 1 when the backend reports failure, 2 on bad input (naming the flag or the file
+// and the value).
 
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -39,6 +47,48 @@ struct bad_input {
   std::string message;
 };
 
+// The largest dimension accepted: M is read and stored dense (n² numbers).
+constexpr double max_dimension = 100000;
+
+// A flag's value as a number: the whole text must be one (strtod: also "nan", "inf" and
+// overflow to inf, which the range checks below then reject). Throws bad_input naming the flag
+// and the text.
+double number_of(const std::string& flag, const std::string& text, const std::string& range) {
+  char* end = nullptr;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    throw bad_input{flag + " = " + text + ": not a number (expected " + range + ")"};
+  }
+  return x;
+}
+
+// --tol: in (0, 1). A tolerance of 1 or more would accept z = 0 on a problem without a solution;
+// 0 is refused by block pivoting (its feasibility slack) and asks for exact round-off elsewhere.
+double tolerance_of(const std::string& text) {
+  const std::string range = "a number in (0, 1)";
+  const double x = number_of("--tol", text, range);
+  if (!(x > 0.0 && x < 1.0)) throw bad_input{"--tol = " + text + ": must be " + range};
+  return x;
+}
+
+// --omega: PSOR's relaxation, in (0, 2).
+double omega_of(const std::string& text) {
+  const std::string range = "a number in (0, 2)";
+  const double x = number_of("--omega", text, range);
+  if (!(x > 0.0 && x < 2.0)) throw bad_input{"--omega = " + text + ": must be " + range};
+  return x;
+}
+
+// --max-iter: a positive integer (an int).
+int max_iter_of(const std::string& text) {
+  const std::string range = "an integer in [1, " + std::to_string(INT_MAX) + "]";
+  const double x = number_of("--max-iter", text, range);
+  if (!(x >= 1.0 && x <= static_cast<double>(INT_MAX) && x == std::floor(x))) {
+    throw bad_input{"--max-iter = " + text + ": must be " + range};
+  }
+  return static_cast<int>(x);
+}
+
 // Reads "n, M (row-major), q"; throws bad_input naming what is wrong.
 nsts::lcp_problem<> read_problem(std::istream& in, const std::string& file) {
   std::vector<double> numbers;
@@ -57,8 +107,12 @@ nsts::lcp_problem<> read_problem(std::istream& in, const std::string& file) {
   }
   if (numbers.empty()) throw bad_input{file + ": empty: expected the dimension n first"};
   const double nd = numbers[0];
-  if (nd < 1 || nd != std::floor(nd) || nd > 1e5) {
+  if (nd < 1 || nd != std::floor(nd)) {
     throw bad_input{file + ": the dimension n = " + token_of(nd) + " must be a positive integer"};
+  }
+  if (nd > max_dimension) {
+    throw bad_input{file + ": the dimension n = " + token_of(nd) + " is above the limit " +
+                    token_of(max_dimension) + " (M is stored dense, n*n numbers)"};
   }
   const auto n = static_cast<std::size_t>(nd);
   const std::size_t got = numbers.size() - 1, want = n * n + n;
@@ -86,20 +140,20 @@ nsts::lcp_problem<> read_problem(std::istream& in, const std::string& file) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Solve the LCP w = M z + q, 0 <= z _|_ w >= 0 read from FILE", "lcp_solve"};
-  std::string solver, file;
-  double tol = 0.0, omega = 1.0;
-  int max_iter = 0;
+  std::string solver, file, tol_text, omega_text, max_iter_text;
   app.add_option("--solver", solver,
                  "lemke | bpp (block principal pivoting) | pgs | enumerative | newton | scalar "
                  "(default: scalar for n = 1, lemke otherwise)")
       ->check(CLI::IsMember({"lemke", "bpp", "pgs", "enumerative", "newton", "scalar"}));
-  auto* tol_opt = app.add_option("--tol", tol, "tolerance on the scaled natural-map residual")
-                      ->check(CLI::PositiveNumber);
-  auto* iter_opt = app.add_option("--max-iter", max_iter, "iteration (or pivot) cap")
-                       ->check(CLI::PositiveNumber);
-  auto* omega_opt =
-      app.add_option("--omega", omega, "relaxation of pgs (PSOR), in (0, 2)")
-          ->check(CLI::Range(1e-12, 2.0 - 1e-12));
+  // The numbers are checked here, not by CLI11's validators: those let NaN through (every
+  // comparison with it is false) and print their bounds with std::to_string (309 digits for
+  // DBL_MAX).
+  auto* tol_opt = app.add_option("--tol", tol_text,
+                                 "tolerance in (0, 1) of the acceptance rule: data-relative and "
+                                 "componentwise natural-map residuals both within it");
+  auto* iter_opt =
+      app.add_option("--max-iter", max_iter_text, "iteration (or pivot) cap, a positive integer");
+  auto* omega_opt = app.add_option("--omega", omega_text, "relaxation of pgs (PSOR), in (0, 2)");
   app.add_option("FILE", file, "problem file: n, then M row by row, then q")->required();
   try {
     app.parse(argc, argv);
@@ -110,8 +164,24 @@ int main(int argc, char** argv) {
     std::cerr << "lcp_solve: " << e.what() << "\n";
     return 2;
   }
+  const bool set_tol = tol_opt->count() > 0, set_iter = iter_opt->count() > 0;
+  double tol = 0.0, omega = 1.0;
+  int max_iter = 0;
+  try {
+    if (set_tol) tol = tolerance_of(tol_text);
+    if (set_iter) max_iter = max_iter_of(max_iter_text);
+    if (omega_opt->count() > 0) omega = omega_of(omega_text);
+  } catch (const bad_input& e) {
+    std::cerr << "lcp_solve: " << e.message << "\n";
+    return 2;
+  }
   if (omega_opt->count() > 0 && solver != "pgs") {
-    std::cerr << "lcp_solve: --omega = " << omega << " applies to --solver pgs only\n";
+    std::cerr << "lcp_solve: --omega = " << omega_text << " applies to --solver pgs only\n";
+    return 2;
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    std::cerr << "lcp_solve: FILE = " << file << ": is a directory, not a problem file\n";
     return 2;
   }
   std::ifstream in(file);
@@ -127,7 +197,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (solver.empty()) solver = problem.q.size() == 1 ? "scalar" : "lemke";
-  const bool set_tol = tol_opt->count() > 0, set_iter = iter_opt->count() > 0;
   nsts::lcp_result res;
   if (solver == "scalar") {
     nsts::scalar_lcp b;
@@ -160,8 +229,10 @@ int main(int argc, char** argv) {
     res = nsts::solve(b, problem);
   }
   for (Eigen::Index i = 0; i < res.z.size(); ++i) std::printf("%.17g\n", res.z(i));
-  std::fprintf(stderr, "solver=%s status=%s iterations=%d residual=%.3e residual_absolute=%.3e\n",
+  std::fprintf(stderr,
+               "solver=%s status=%s iterations=%d residual=%.3e residual_scaled=%.3e "
+               "residual_absolute=%.3e\n",
                solver.c_str(), nsts::to_string(res.status), res.iterations, res.residual,
-               res.residual_absolute);
+               res.residual_scaled, res.residual_absolute);
   return res.ok() ? 0 : 1;
 }

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <vector>
 
@@ -163,7 +164,7 @@ TEST(BlockPivoting, MurtyFallbackEndsTheBlockCycle) {
     Eigen::VectorXd expected = Eigen::VectorXd::Zero(n);
     expected(n - 1) = 1.0;
     EXPECT_LE((z - expected).cwiseAbs().maxCoeff(), 1e-12) << "n = " << n;
-    EXPECT_LE(nsts::lcp_residual(p.M, p.q, z).scaled, 1e-12);
+    EXPECT_TRUE(nsts::lcp_residual(p.M, p.q, z).within(1e-12));
   }
 }
 
@@ -221,8 +222,14 @@ TEST(BlockPivoting, LargeTridiagonalColumnInFewIterations) {
   const nsts::block_pivoting_lcp bpp;
   Eigen::VectorXd z;
   const auto r = bpp.solve(W, q, z);
-  ASSERT_TRUE(r.ok()) << nsts::to_string(r.status) << " residual " << r.residual;
+  ASSERT_TRUE(r.ok()) << nsts::to_string(r.status) << " residual " << r.residual << ", scaled "
+                      << r.residual_scaled;
   EXPECT_EQ(r.iterations, 1);
+  // The data-relative measure: w = W z + q has round-off of about ε ‖W‖ ‖z‖∞ ≈ 1e-11 against
+  // ‖q‖∞ = hg ≈ 0.1 here (z reaches n·hg ≈ 1e4): within 1e-10, but this is the size where the
+  // condition of the column starts to tell.
+  std::cout << "[ measure  ] bead column n = 1e5 at rest: residual " << r.residual
+            << ", residual_scaled " << r.residual_scaled << "\n";
   double err = 0.0;
   for (Eigen::Index i = 0; i < n; ++i)
     err = std::max(err, std::abs(z(i) - static_cast<double>(n - i) * hg));
@@ -242,12 +249,14 @@ TEST(BlockPivoting, FailureIsReportedWithFiniteOutput) {
   const Eigen::Matrix2d M = Eigen::Matrix2d::Identity();
   const Eigen::Vector2d q(-1.0, 0.5);
   Eigen::VectorXd z;
-  for (int which = 0; which < 4; ++which) {
+  for (int which = 0; which < 6; ++which) {
     nsts::block_pivoting_lcp bpp;
     if (which == 0) bpp.tolerance = 0.0;
     if (which == 1) bpp.tolerance = std::nan("");
     if (which == 2) bpp.max_iterations = 0;
     if (which == 3) bpp.trials = -1;
+    if (which == 4) bpp.tolerance = 1.0;  // would accept z = 0 on an infeasible problem
+    if (which == 5) bpp.tolerance = -1e-10;
     EXPECT_EQ(bpp.solve(M, q, z).status, lcp_status::bad_input) << which;
     EXPECT_EQ(z.size(), 2);
     EXPECT_TRUE(z.allFinite());

@@ -94,6 +94,121 @@ TEST(LcpCatalogue, RedundantContactsGiveSingularPsdDelassusMatrices) {
   EXPECT_EQ(resting.q.tail(8).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// The infeasible family's construction (lcp_catalogue.hpp, infeasible_psd): M = BBᵀ exactly
+// symmetric, positive semidefinite and singular, a Farkas vector e ≥ 0, e ≠ 0 with Me = 0 exactly
+// (also in long double), eᵀq < 0, and the certificate margin above every tolerance the property
+// test uses (½).
+TEST(LcpCatalogue, InfeasiblePsdFamilyHasAFarkasCertificate) {
+  const std::vector<problem> ps = cat::infeasible_psd_family();
+  ASSERT_EQ(ps.size(), 190u);
+  Eigen::Index smallest = 100, largest = 0;
+  for (const problem& p : ps) {
+    SCOPED_TRACE(p.name);
+    ASSERT_TRUE(p.has(cat::infeasible | cat::positive_semidefinite | cat::symmetric));
+    smallest = std::min(smallest, p.n());
+    largest = std::max(largest, p.n());
+    const Eigen::VectorXd& e = p.certificate;
+    ASSERT_EQ(e.size(), p.n());
+    EXPECT_GE(e.minCoeff(), 0.0);
+    EXPECT_GE((e.array() > 0.0).count(), 2);
+    EXPECT_EQ((p.M - p.M.transpose()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((p.M * e).cwiseAbs().maxCoeff(), 0.0) << "Me = 0 exactly";
+    for (Eigen::Index i = 0; i < p.n(); ++i) {
+      long double row = 0.0L;
+      for (Eigen::Index j = 0; j < p.n(); ++j)
+        row += static_cast<long double>(p.M(i, j)) * static_cast<long double>(e(j));
+      EXPECT_EQ(row, 0.0L) << "row " << i;
+    }
+    long double etq = 0.0L;
+    for (Eigen::Index i = 0; i < p.n(); ++i)
+      etq += static_cast<long double>(e(i)) * static_cast<long double>(p.q(i));
+    EXPECT_LT(etq, 0.0L);
+    EXPECT_GT(p.infeasibility_margin, 0.55);
+    EXPECT_EQ(p.infeasibility_margin, cat::certificate_margin(e, p.q));
+    EXPECT_LT(p.q.minCoeff(), 0.0);
+    const Eigen::VectorXd ev = symmetric_part_eigenvalues(p.M);
+    EXPECT_GE(ev.minCoeff(), -1e-12 * std::max(1.0, ev.maxCoeff()));
+    EXPECT_LT(numerical_rank(p.M), p.n());
+  }
+  EXPECT_EQ(smallest, 2);
+  EXPECT_EQ(largest, 20);
+  // The small infeasible problems: the one with a certificate holds it too.
+  for (const problem& p : cat::infeasible_problems()) {
+    SCOPED_TRACE(p.name);
+    EXPECT_GT(p.infeasibility_margin, 0.0);
+    if (p.certificate.size() == 0) continue;
+    EXPECT_EQ((p.M.transpose() * p.certificate).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(p.infeasibility_margin, cat::certificate_margin(p.certificate, p.q));
+  }
+}
+
+// At or above an infeasibility margin the natural map cannot tell: M = [−1], q = [−1] has no
+// solution, but z = −½ gives w = −½, |min(z, w)| = ½ = ½ ‖q‖∞, and the shared rule accepts it at
+// tolerance ½ (componentwise ½ / (1 + ½) = ⅓). Newton's merit minimisation finds exactly that
+// point, and reports `solved`: the rule at work, not a false success of the backend — why the
+// property test asserts "never solved" only below each problem's margin.
+TEST(LcpCatalogue, AtItsMarginAnInfeasibleProblemHasAToleranceSolution) {
+  const problem p = cat::infeasible_problems().front();
+  ASSERT_EQ(p.name, "infeasible_minus_one");
+  const Eigen::VectorXd z = Eigen::VectorXd::Constant(1, -0.5);
+  EXPECT_TRUE(independently_solves(p.M, p.q, z, p.infeasibility_margin));
+  EXPECT_FALSE(independently_solves(p.M, p.q, z, 0.999 * p.infeasibility_margin));
+  EXPECT_TRUE(nsts::lcp_residual(p.M, p.q, z).within(0.5));
+  nsts::newton_lcp<> newton;
+  newton.tolerance = 0.5;
+  Eigen::VectorXd zn;
+  const nsts::lcp_report r = newton.solve(p.M, p.q, zn);
+  EXPECT_EQ(r.status, lcp_status::solved);
+  EXPECT_EQ(zn(0), -0.5);
+  newton.tolerance = 0.49;
+  zn.resize(0);
+  EXPECT_NE(newton.solve(p.M, p.q, zn).status, lcp_status::solved);
+}
+
+// roundoff_limited on a legitimately ill-conditioned problem: W = I − (1 − δ) vvᵀ with v > 0 a
+// unit vector, δ = 1e-10, is symmetric positive definite (eigenvalues 1, …, 1, δ; condition
+// 1e10), so the LCP has one solution; q = (−1, …, ½) has vᵀq < 0, and the solution
+// z = −(I − vvᵀ) q − (vᵀq / δ) v is positive and about 1e9 against ‖q‖∞ = 1. Computing
+// w = W z + q sums terms of 1e9 down to O(1): a round-off of about 1e-7 that no double z avoids.
+// The componentwise measure sees 1e-16 (round-off of z's own size), the data-relative one 1e-7 >
+// 1e-10: every exact backend reports `roundoff_limited` and returns that z (the old rule called
+// it solved).
+TEST(RoundoffLimited, HugeSolutionOfAnIllConditionedProblem) {
+  const Eigen::Index n = 6;
+  Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
+  v.normalize();
+  const double delta = 1e-10;
+  const Eigen::MatrixXd W = Eigen::MatrixXd::Identity(n, n) - (1.0 - delta) * v * v.transpose();
+  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, -1.0, 0.5);
+  ASSERT_LT(v.dot(q), 0.0);
+  const Eigen::VectorXd exact =
+      -(q - v * v.dot(q)) - (v.dot(q) / delta) * v;  // the unique solution (all positive)
+  ASSERT_GT(exact.minCoeff(), 1e8);
+  const auto check = [&](const nsts::lcp_report& r, const Eigen::VectorXd& z, const char* who) {
+    SCOPED_TRACE(who);
+    EXPECT_EQ(r.status, lcp_status::roundoff_limited) << nsts::to_string(r.status);
+    EXPECT_FALSE(r.ok());
+    ASSERT_EQ(z.size(), n);
+    EXPECT_LE(r.residual_scaled, 1e-15);
+    EXPECT_GT(r.residual, 1e-9);
+    EXPECT_LE((z - exact).cwiseAbs().maxCoeff(), 1e-4 * exact.maxCoeff()) << "z is the candidate";
+    EXPECT_FALSE(independently_solves(W, q, z, 1e-10));
+  };
+  Eigen::VectorXd z;
+  check(nsts::enumerative_lcp<>{}.solve(W, q, z), z, "enumerative");
+  z.resize(0);
+  check(nsts::lemke_lcp<>{}.solve(W, q, z), z, "lemke");
+  z.resize(0);
+  check(nsts::block_pivoting_lcp{}.solve(W, q, z), z, "block pivoting");
+  z.resize(0);
+  check(as_sparse<nsts::block_pivoting_lcp>{}.solve(W, q, z), z, "block pivoting, sparse");
+  // With a tolerance above that round-off it is a solution.
+  nsts::enumerative_lcp<> loose;
+  loose.tolerance = 1e-5;
+  z.resize(0);
+  EXPECT_EQ(loose.solve(W, q, z).status, lcp_status::solved);
+}
+
 TEST(SiconosCollection, ClassesMatchTheReadme) {
   if (!shared_dir_present()) GTEST_SKIP() << "no Siconos files in " << NSTS_SHARED_LCP_DIR;
   for (const siconos_file& f : siconos_files) {
@@ -251,20 +366,72 @@ TEST(LemkeLcp, DefaultPivotBound) {
 TEST(LemkeLcp, RayTermination) {
   const lemke solver;
   // M = [−1], q = [−1]: w = −z + z₀ − 1. z₀ = 1 enters (w leaves); then z enters and
-  // z₀ = 1 + z + w grows with it, nothing blocks: a ray after 1 pivot, no_solution.
+  // z₀ = 1 + z + w grows with it, nothing blocks: a ray after 1 pivot.
   Eigen::VectorXd z = Eigen::VectorXd::Constant(1, 5.0);
   nsts::lcp_report r =
       solver.solve(Eigen::MatrixXd::Constant(1, 1, -1.0), Eigen::VectorXd::Constant(1, -1.0), z);
-  EXPECT_EQ(r.status, lcp_status::no_solution);
+  EXPECT_EQ(r.status, lcp_status::ray_termination);
   EXPECT_EQ(r.iterations, 1);
   ASSERT_EQ(z.size(), 1);
   EXPECT_TRUE(z.allFinite());
   for (const problem& p : cat::infeasible_problems()) {
     z.resize(0);
     r = solver.solve(p.M, p.q, z);
-    EXPECT_EQ(r.status, lcp_status::no_solution) << p.name;
+    EXPECT_EQ(r.status, lcp_status::ray_termination) << p.name;
     EXPECT_TRUE(z.allFinite()) << p.name;
   }
+  // Copositive-plus (here positive semidefinite) and infeasible: the ray is the proof, and
+  // Lemke finds it on every problem of the infeasible family.
+  for (const problem& p : cat::infeasible_psd_family()) {
+    z.resize(0);
+    r = solver.solve(p.M, p.q, z);
+    EXPECT_EQ(r.status, lcp_status::ray_termination) << p.name;
+    EXPECT_TRUE(z.allFinite()) << p.name;
+  }
+}
+
+// A ray proves nothing outside the copositive-plus class. W = [[0, 1], [1, 0]] is copositive
+// (xᵀWx = 2x₁x₂ ≥ 0 for x ≥ 0) but not copositive-plus (x = e₁: xᵀWx = 0, (W + Wᵀ)x = (0, 2)
+// ≠ 0). With q = (−1, −1) the LCP has the solution z = (1, 1), w = 0 (its only one: z₁ > 0 forces
+// w₁ = z₂ − 1 = 0, and z₁ = 0 leaves w₂ = −1). Lemke on w = Wz + z₀e + q: z₀ = 1 enters and
+// one of w₁, w₂ leaves (a tie), say w₂, so z₀ = 1 − z₁ + w₂; its complement z₂ enters, and along
+// it w₁ = z₂ − z₁ + w₂ = z₂ grows while z₀ stays 1: nothing blocks, a secondary ray after the
+// first pivot (the other tie is the mirror image). Enumeration finds the solution.
+TEST(LemkeLcp, RayTerminationOnACopositiveProblemWithASolution) {
+  Eigen::Matrix2d W;
+  W << 0.0, 1.0, 1.0, 0.0;
+  const Eigen::Vector2d q(-1.0, -1.0);
+  Eigen::VectorXd z;
+  const nsts::lcp_report r = lemke{}.solve(W, q, z);
+  EXPECT_EQ(r.status, lcp_status::ray_termination);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(z.allFinite());
+  Eigen::VectorXd ze;
+  ASSERT_EQ(nsts::enumerative_lcp<>{}.solve(W, q, ze).status, lcp_status::solved);
+  EXPECT_EQ(ze, Eigen::Vector2d(1.0, 1.0));
+  EXPECT_TRUE(independently_solves(W, q, ze, 0.0));
+}
+
+// The floating-point caveat of lemke_lcp.hpp: a symmetric positive definite W (a P-matrix,
+// which never reaches a ray in exact arithmetic) so nearly singular that the entering column's
+// entries fall below the pivot tolerance: W = I − (1 − δ) vvᵀ, δ = 1e-12, v ∝ (1, 1.2, …, 2),
+// q = (−1, …, ½) (vᵀq < 0: the solution is about 1e11). Lemke stops on a ray that proves
+// nothing; enumeration finds the solution to round-off (roundoff_limited, as in
+// RoundoffLimited.HugeSolutionOfAnIllConditionedProblem).
+TEST(LemkeLcp, NumericalRayOnANearlySingularPositiveDefiniteMatrix) {
+  const Eigen::Index n = 6;
+  Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
+  v.normalize();
+  const Eigen::MatrixXd W = Eigen::MatrixXd::Identity(n, n) - (1.0 - 1e-12) * v * v.transpose();
+  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(n, -1.0, 0.5);
+  ASSERT_EQ(Eigen::LLT<Eigen::MatrixXd>(W).info(), Eigen::Success);
+  Eigen::VectorXd z;
+  EXPECT_EQ(lemke{}.solve(W, q, z).status, lcp_status::ray_termination);
+  EXPECT_TRUE(z.allFinite());
+  Eigen::VectorXd ze;
+  EXPECT_EQ(nsts::enumerative_lcp<>{}.solve(W, q, ze).status, lcp_status::roundoff_limited);
+  EXPECT_GT(ze.minCoeff(), 1e10);
 }
 
 TEST(LemkeLcp, PivotBoundReached) {
@@ -277,7 +444,8 @@ TEST(LemkeLcp, PivotBoundReached) {
   EXPECT_EQ(r.iterations, 10);
   ASSERT_EQ(z.size(), 6);
   EXPECT_TRUE(z.allFinite());
-  EXPECT_NEAR(r.residual, nsts::lcp_residual(x.M, x.q, z).scaled, 1e-15);
+  EXPECT_NEAR(r.residual, nsts::lcp_residual(x.M, x.q, z).relative, 1e-15);
+  EXPECT_NEAR(r.residual_scaled, nsts::lcp_residual(x.M, x.q, z).scaled, 1e-15);
   solver.max_pivots = 64;  // exactly enough
   z.resize(0);
   EXPECT_EQ(solver.solve(x.M, x.q, z).status, lcp_status::solved);

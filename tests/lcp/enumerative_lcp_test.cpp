@@ -85,10 +85,12 @@ TEST(EnumerativeLcp, ReportedResidualIsTheSharedResidual) {
   Eigen::VectorXd z;
   const Eigen::Vector3d q(-4.0, 1.0, -4.0);
   const auto r = lcp.solve(tridiagonal(), q, z);
-  EXPECT_EQ(r.residual, nsts::lcp_residual(tridiagonal(), q, z).scaled);
+  EXPECT_EQ(r.residual, nsts::lcp_residual(tridiagonal(), q, z).relative);
+  EXPECT_EQ(r.residual_scaled, nsts::lcp_residual(tridiagonal(), q, z).scaled);
   const Eigen::Matrix<double, 1, 1> Wn(-1.0), qn(-1.0);
   const auto rn = lcp.solve(Wn, qn, z);
-  EXPECT_EQ(rn.residual, nsts::lcp_residual(Wn, qn, z).scaled);
+  EXPECT_EQ(rn.residual, nsts::lcp_residual(Wn, qn, z).relative);
+  EXPECT_EQ(rn.residual_scaled, nsts::lcp_residual(Wn, qn, z).scaled);
 }
 
 // Random symmetric positive definite W (unique solution): the enumeration agrees with PGS.
@@ -196,6 +198,7 @@ TEST(EnumerativeLcp, InfeasibleProblemsReportNoSolutionWithFiniteZ) {
     EXPECT_TRUE(z.allFinite());
     EXPECT_TRUE(std::isfinite(r.residual));
     EXPECT_GT(r.residual, lcp.tolerance);
+    EXPECT_GT(r.residual_scaled, lcp.tolerance);
   }
   {  // Zero matrix, q < 0 (every principal submatrix singular and inconsistent).
     Eigen::VectorXd z = Eigen::VectorXd::Constant(2, 3.0);
@@ -305,7 +308,9 @@ TEST(EnumerativeLcp, FixedBound) {
 
 TEST(EnumerativeLcp, ToleranceIsTheAcceptanceThreshold) {
   // W = [[1, −1], [−1, 1]], q = (−1, 1 − a): w₁ + w₂ = −a < 0 for every z, no solution. The best
-  // basis, z = (1, 0), leaves w = (0, −a) with scaled residual a / (|q₂| + 1) ≈ a/2.
+  // basis, z = (1, 0), leaves w = (0, −a) with scaled residual a / (|q₂| + 1) ≈ a/2 and
+  // data-relative residual a / ‖q‖∞ = a: a solution to any tolerance above a (the problem is
+  // infeasible by a margin of a/2 only, e = (1, 1): −eᵀq / (‖e‖₁ ‖q‖∞) = a/2).
   Eigen::Matrix2d W;
   W << 1.0, -1.0, -1.0, 1.0;
   const Eigen::Vector2d q(-1.0, 1.0 - 2e-4);
@@ -319,8 +324,16 @@ TEST(EnumerativeLcp, ToleranceIsTheAcceptanceThreshold) {
   loose.tolerance = 1e-3;
   const auto r = loose.solve(W, q, z);
   EXPECT_EQ(r.status, lcp_status::solved);
-  EXPECT_EQ(r.residual, best);
+  EXPECT_EQ(r.residual_scaled, best);
+  EXPECT_EQ(r.residual, std::abs(-1.0 + q(1)));  // ‖q‖∞ = 1
   EXPECT_EQ(z, Eigen::Vector2d(1.0, 0.0));
+  // Between the two measures: the componentwise one passes, the data-relative one does not.
+  nsts::enumerative_lcp<> between;
+  between.tolerance = 1.5e-4;
+  z.resize(0);
+  const auto rb = between.solve(W, q, z);
+  EXPECT_EQ(rb.status, lcp_status::roundoff_limited);
+  EXPECT_EQ(z, Eigen::Vector2d(1.0, 0.0)) << "the candidate closest to passing is returned";
 }
 
 TEST(EnumerativeLcp, SmallRightHandSidesAreSolvedNotRoundedToZero) {

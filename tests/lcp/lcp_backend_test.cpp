@@ -99,7 +99,8 @@ TYPED_TEST(LcpBackendContract, OneContactGrid) {
       const nsts::lcp_report r = backend.solve(Wm, qm, z);
       ASSERT_EQ(z.size(), 1);
       EXPECT_TRUE(z.allFinite());
-      EXPECT_EQ(r.residual, nsts::lcp_residual(Wm, qm, z).scaled);
+      EXPECT_EQ(r.residual, nsts::lcp_residual(Wm, qm, z).relative);
+      EXPECT_EQ(r.residual_scaled, nsts::lcp_residual(Wm, qm, z).scaled);
       const bool exists = q >= 0.0 || W > 0.0;
       EXPECT_EQ(r.status, exists ? lcp_status::solved : lcp_status::no_solution);
       if (exists) {

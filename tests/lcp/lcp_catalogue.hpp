@@ -54,6 +54,14 @@ struct problem {
   /// For Delassus problems: the constraint Jacobian G (dof × contacts) and the diagonal mass.
   Eigen::MatrixXd G;
   Eigen::VectorXd mass;
+  /// For infeasible problems with a Farkas vector: e ≥ 0, e ≠ 0, Mᵀe = 0, eᵀq < 0
+  /// (infeasible_psd); empty otherwise.
+  Eigen::VectorXd certificate;
+  /// For infeasible problems: the infeasibility margin, proved in the generator — for every
+  /// tol below it no z (of any sign) has |min(zᵢ, wᵢ)| ≤ tol ‖q‖∞ for every i, so no acceptance
+  /// test of that form may pass. At or above it one may: infeasibility measured by the natural
+  /// map is a matter of degree. 0 for feasible problems.
+  double infeasibility_margin = 0.0;
 
   bool has(unsigned p) const { return (properties & p) == p; }
   Eigen::Index n() const { return q.size(); }
@@ -460,12 +468,15 @@ inline std::vector<problem> degenerate_spd_problems() {
 // ---------------------------------------------------------------------------------------------
 // Infeasible problems.
 
-/// Problems without a solution:
-/// - M = [−1], q = [−1]: w = −z − 1 < 0 for every z ≥ 0.
+/// Problems without a solution, with their infeasibility margins (problem::infeasibility_margin;
+/// t = tol ‖q‖∞ = tol here):
+/// - M = [−1], q = [−1]: w = −z − 1 < 0 for every z ≥ 0. Margin ½: z ≥ −t and w = −z − 1 ≥ −t
+///   need t − 1 ≥ −t; at tol = ½, z = −½ has w = −½ and passes.
 /// - M = [[0, 1], [−1, 0]] (skew-symmetric, so positive semidefinite: xᵀMx = 0), q = (−1, −1):
-///   w₂ = −z₁ − 1 ≤ −1 < 0 for every z ≥ 0.
+///   w₂ = −z₁ − 1 ≤ −1 < 0 for every z ≥ 0. Margin ½, the same way from z₁ and w₂.
 /// - M = [[1, −1], [−1, 1]] (symmetric PSD, singular), q = (−1, −1): w₁ + w₂ = −2 for every z, so
-///   w ≥ 0 is impossible.
+///   w ≥ 0 is impossible. Farkas vector e = (1, 1): margin −eᵀq / (‖e‖₁ ‖q‖∞) = 1
+///   (certificate_margin).
 inline std::vector<problem> infeasible_problems() {
   std::vector<problem> out;
   problem p;
@@ -473,17 +484,84 @@ inline std::vector<problem> infeasible_problems() {
   p.M = Eigen::MatrixXd::Constant(1, 1, -1.0);
   p.q = Eigen::VectorXd::Constant(1, -1.0);
   p.properties = symmetric | infeasible;
+  p.infeasibility_margin = 0.5;
   out.push_back(p);
   p.name = "infeasible_skew";
   p.M.resize(2, 2);
   p.M << 0.0, 1.0, -1.0, 0.0;
   p.q = Eigen::VectorXd::Constant(2, -1.0);
   p.properties = positive_semidefinite | infeasible;
+  p.infeasibility_margin = 0.5;
   out.push_back(p);
   p.name = "infeasible_psd_symmetric";
   p.M << 1.0, -1.0, -1.0, 1.0;
   p.properties = symmetric | positive_semidefinite | singular | infeasible;
+  p.certificate = Eigen::VectorXd::Ones(2);
+  p.infeasibility_margin = 1.0;
   out.push_back(p);
+  return out;
+}
+
+/// The certificate margin μ = −eᵀq / (‖e‖₁ ‖q‖∞) of a Farkas vector e ≥ 0 with Mᵀe = 0. With it,
+/// no z (of any sign) satisfies |min(zᵢ, wᵢ)| ≤ t for every i, t = tol ‖q‖∞, once tol < μ:
+/// that bound gives wᵢ ≥ −t, so eᵀw ≥ −t ‖e‖₁, while eᵀw = (Mᵀe)ᵀz + eᵀq = eᵀq = −μ ‖e‖₁ ‖q‖∞.
+inline double certificate_margin(const Eigen::VectorXd& e, const Eigen::VectorXd& q) {
+  return -e.dot(q) / (e.lpNorm<1>() * q.cwiseAbs().maxCoeff());
+}
+
+/// An infeasible positive semidefinite problem built on a Farkas vector (the family a user
+/// measured false successes on): M = BBᵀ with B (n × r, r < n) whose columns are orthogonal to a
+/// vector e ≥ 0, e ≠ 0, so that Me = B(Bᵀe) = 0, and q with eᵀq < 0. Then no z ≥ 0 has
+/// w = Mz + q ≥ 0: eᵀw = eᵀMz + eᵀq = eᵀq < 0 (M symmetric, eᵀM = 0). Exactness: eᵢ ∈ {0, 1, 2, 4}
+/// and B's entries are multiples of 1/8 (the last entry of each column on e's support solves
+/// eᵀb = 0 by a division by a power of two), so B, BᵀB-type sums and M are computed without
+/// rounding and Me = 0 holds exactly for the stored M — a rounded Me ≈ 1e-16 would make the stored
+/// problem feasible for z ≈ 1e16. q: entries in (−1, 1) off e's support, in (−1, 0.2) on it, drawn
+/// again until the certificate margin μ (certificate_margin) exceeds 0.55, so that no z passes
+/// a natural-map test at any tolerance below ½ (the contract suite's largest is ½).
+/// M is singular (rank ≤ r < n) and not a P-matrix; the suite re-checks every claim.
+inline problem infeasible_psd(Eigen::Index n, std::uint32_t seed) {
+  rng r(seed);
+  problem p;
+  p.name = "infeasible_psd_farkas_n" + std::to_string(n) + "_s" + std::to_string(seed);
+  // e: at least two positive entries (one would make a zero row of M: infeasible but trivial).
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+  const double weights[3] = {1.0, 2.0, 4.0};
+  while ((e.array() > 0.0).count() < 2) {
+    for (Eigen::Index i = 0; i < n; ++i)
+      e(i) = r.unit() < 0.3 ? 0.0 : weights[static_cast<std::size_t>(r.index(3))];
+  }
+  Eigen::Index last = 0;  // the last index of e's support: solves eᵀb = 0 for each column
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (e(i) > 0.0) last = i;
+  const Eigen::Index rank = 1 + r.index(n - 1);  // 1 ≤ r ≤ n − 1
+  Eigen::MatrixXd B(n, rank);
+  for (Eigen::Index j = 0; j < rank; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i)
+      B(i, j) = static_cast<double>(static_cast<int>(r.index(17)) - 8) / 8.0;  // k/8, |k| ≤ 8
+    double dot = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (i != last) dot += e(i) * B(i, j);
+    B(last, j) = -dot / e(last);
+  }
+  p.M = B * B.transpose();
+  p.q.resize(n);
+  do {
+    for (Eigen::Index i = 0; i < n; ++i)
+      p.q(i) = e(i) > 0.0 ? r.uniform(-1.0, 0.2) : r.uniform(-1.0, 1.0);
+  } while (!(certificate_margin(e, p.q) > 0.55));
+  p.certificate = e;
+  p.infeasibility_margin = certificate_margin(e, p.q);
+  p.properties = symmetric | positive_semidefinite | singular | infeasible;
+  return p;
+}
+
+/// The infeasible family: sizes 2 … 20, `seeds` problems each.
+inline std::vector<problem> infeasible_psd_family(Eigen::Index max_n = 20, int seeds = 10) {
+  std::vector<problem> out;
+  for (Eigen::Index n = 2; n <= max_n; ++n)
+    for (int s = 0; s < seeds; ++s)
+      out.push_back(infeasible_psd(n, static_cast<std::uint32_t>(7000 + 100 * n + s)));
   return out;
 }
 

@@ -5,15 +5,22 @@
 // The contract, for every backend and every problem (w = M z + q, 0 ≤ z ⊥ w ≥ 0), from every
 // start (empty, a deterministic garbage warm start, the known solution):
 // - `solved` is only ever reported for a z that passes the independent check below (the shared
-//   residual lcp_residual within the backend's tolerance, and z ≥ −tol, w ≥ −tol,
-//   |zᵢ wᵢ| ≤ tol · max(1, |zᵢ|, |wᵢ|), with tol scaled by max(1, ‖q‖∞));
+//   acceptance rule lcp_residual_value::within at the backend's tolerance, and z ≥ −tol,
+//   w ≥ −tol, |zᵢ wᵢ| ≤ tol · max(1, |zᵢ|, |wᵢ|), with tol scaled by max(1, ‖q‖∞));
 // - z has size n and is finite (never NaN) whatever the status, except `not_applicable` (then
 //   z is not looked at);
-// - the report's residual is the shared residual of the returned z (where that is finite);
-// - a problem without a solution is never `solved`;
+// - the report's residuals are the shared residual of the returned z (where that is finite):
+//   `residual` the data-relative measure, `residual_scaled` the componentwise one;
+// - a problem without a solution is never `solved` (the infeasible problems of the catalogue,
+//   among them a family of 190 positive semidefinite ones built on a Farkas vector);
 // - a problem in a class the backend guarantees (backend_traits<B>::guaranteed) is `solved`,
 //   and when the problem's solution is unique with a proved error bound, z is within it;
-// - a size above the backend's declared maximum is `not_applicable`.
+// - a size above the backend's declared maximum is `not_applicable`;
+// - a tolerance that is NaN, negative or ≥ 1 is `bad_input`.
+// And a property over the whole catalogue at the tolerances 1e-10, 1e-6, 1e-3 and ½: a reported
+// `solved` passes a second, independent check written here (independently_solves: w recomputed
+// in long double, |min(zᵢ, wᵢ)| ≤ tol · ‖q‖∞ for every i), and no problem without a solution is
+// ever `solved` at a tolerance below its infeasibility margin (problem::infeasibility_margin).
 //
 // Adding a backend: one entry in an instantiation list (contract_test.cpp for exact backends,
 // contract_iterative_test.cpp for iterative ones); it is then held to the universal part of
@@ -49,8 +56,11 @@ namespace nsts_test_eigen {
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <iostream>
 #include <limits>
+#include <map>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include <Eigen/SparseCore>
@@ -85,6 +95,8 @@ template <class Backend>
 struct backend_traits {
   /// Problems larger than this must be reported `not_applicable`.
   static constexpr Eigen::Index max_n = std::numeric_limits<Eigen::Index>::max();
+  /// Largest problem without a solution the suite gives it (cost, see enumerative_lcp).
+  static constexpr Eigen::Index max_n_without_solution = max_n;
   /// Whether the backend promises `solved` on this problem, from any start.
   static bool guaranteed(const problem&) { return false; }
 };
@@ -93,6 +105,7 @@ struct backend_traits {
 template <>
 struct backend_traits<nsts::scalar_lcp> {
   static constexpr Eigen::Index max_n = 1;
+  static constexpr Eigen::Index max_n_without_solution = max_n;
   static bool guaranteed(const problem& p) {
     return p.n() == 1 && (p.has(cat::trivial) || p.has(cat::p_matrix));
   }
@@ -102,6 +115,8 @@ struct backend_traits<nsts::scalar_lcp> {
 template <int MaxN>
 struct backend_traits<nsts::enumerative_lcp<MaxN>> {
   static constexpr Eigen::Index max_n = nsts::enumerative_lcp<MaxN>::max_enumerated;
+  /// Every one of the 2ⁿ bases is tried when there is no solution: 4096 at n = 12.
+  static constexpr Eigen::Index max_n_without_solution = 12;
   static bool guaranteed(const problem& p) {
     return p.n() <= max_n && (p.has(cat::trivial) || p.has(cat::solvable));
   }
@@ -113,6 +128,7 @@ template <int MaxN>
 struct backend_traits<nsts::lemke_lcp<MaxN>> {
   static constexpr Eigen::Index max_n =
       MaxN == nsts::dynamic ? std::numeric_limits<Eigen::Index>::max() : Eigen::Index{MaxN};
+  static constexpr Eigen::Index max_n_without_solution = max_n;
   static bool guaranteed(const problem& p) {
     return p.has(cat::trivial) || p.has(cat::p_matrix) ||
            p.has(cat::positive_semidefinite | cat::solvable);
@@ -125,6 +141,7 @@ struct backend_traits<nsts::lemke_lcp<MaxN>> {
 template <>
 struct backend_traits<nsts::block_pivoting_lcp> {
   static constexpr Eigen::Index max_n = std::numeric_limits<Eigen::Index>::max();
+  static constexpr Eigen::Index max_n_without_solution = max_n;
   static bool guaranteed(const problem& p) {
     return p.has(cat::trivial) || (p.has(cat::p_matrix) && !p.has(cat::ill_conditioned));
   }
@@ -139,6 +156,7 @@ template <int MaxN>
 struct backend_traits<nsts::pgs_lcp<MaxN>> {
   static constexpr Eigen::Index max_n =
       MaxN == nsts::dynamic ? std::numeric_limits<Eigen::Index>::max() : Eigen::Index{MaxN};
+  static constexpr Eigen::Index max_n_without_solution = max_n;
   static bool guaranteed(const problem& p) {
     return p.has(cat::trivial) ||
            (p.has(cat::symmetric | cat::positive_definite) && !p.has(cat::ill_conditioned)) ||
@@ -154,6 +172,7 @@ template <int MaxN>
 struct backend_traits<nsts::newton_lcp<MaxN>> {
   static constexpr Eigen::Index max_n =
       MaxN == nsts::dynamic ? std::numeric_limits<Eigen::Index>::max() : Eigen::Index{MaxN};
+  static constexpr Eigen::Index max_n_without_solution = max_n;
   static bool guaranteed(const problem& p) {
     return p.has(cat::trivial) || (p.has(cat::p_matrix) && !p.has(cat::ill_conditioned));
   }
@@ -193,8 +212,40 @@ inline ::testing::AssertionResult is_solution(const Eigen::MatrixXd& M, const Ei
              << "component " << i << ": z = " << z(i) << ", w = " << w(i) << " (tol " << t << ")";
     }
   }
-  const double r = nsts::lcp_residual(M, q, z).scaled;
-  if (!(r <= tol)) return ::testing::AssertionFailure() << "scaled residual " << r << " > " << tol;
+  const nsts::lcp_residual_value r = nsts::lcp_residual(M, q, z);
+  if (!r.within(tol)) {
+    return ::testing::AssertionFailure() << "shared residual: relative " << r.relative
+                                         << ", scaled " << r.scaled << ", tolerance " << tol;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// The property test's check, independent of lcp_result.hpp: w = Mz + q recomputed in long
+/// double, and with t = tol · ‖q‖∞ (tol itself when q = 0): zᵢ ≥ −t, wᵢ ≥ −t and
+/// |min(zᵢ, wᵢ)| ≤ t for every i (one max-norm bound, no componentwise scale).
+inline ::testing::AssertionResult independently_solves(const Eigen::MatrixXd& M,
+                                                       const Eigen::VectorXd& q,
+                                                       const Eigen::VectorXd& z, double tol) {
+  if (z.size() != q.size()) {
+    return ::testing::AssertionFailure() << "z has size " << z.size() << ", expected " << q.size();
+  }
+  if (!z.allFinite()) return ::testing::AssertionFailure() << "z is not finite";
+  long double qmax = 0.0L;
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    qmax = std::max(qmax, std::fabs(static_cast<long double>(q(i))));
+  const long double t = static_cast<long double>(tol) * (qmax > 0.0L ? qmax : 1.0L);
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    long double w = q(i);
+    for (Eigen::Index j = 0; j < q.size(); ++j)
+      w += static_cast<long double>(M(i, j)) * static_cast<long double>(z(j));
+    const long double zi = z(i), m = std::min(zi, w);
+    if (zi < -t || w < -t || std::fabs(m) > t) {
+      return ::testing::AssertionFailure()
+             << "component " << i << ": z = " << static_cast<double>(zi)
+             << ", w = " << static_cast<double>(w) << " (long double), bound "
+             << static_cast<double>(t);
+    }
+  }
   return ::testing::AssertionSuccess();
 }
 
@@ -223,9 +274,15 @@ lcp_status check_contract(const Backend& backend, const problem& p, const Eigen:
   EXPECT_EQ(z.size(), p.n());
   EXPECT_TRUE(z.allFinite()) << nsts::to_string(rep.status) << ", z = " << z.transpose();
   if (z.size() != p.n() || !z.allFinite()) return rep.status;
-  const double r = nsts::lcp_residual(p.M, p.q, z).scaled;
+  const nsts::lcp_residual_value shared = nsts::lcp_residual(p.M, p.q, z);
+  const double r = shared.scaled;
   if (std::isfinite(r)) {
-    EXPECT_NEAR(rep.residual, r, 1e-12 + 1e-9 * r) << "the report's residual is not that of z";
+    EXPECT_NEAR(rep.residual_scaled, r, 1e-12 + 1e-9 * r)
+        << "the report's residual_scaled is not that of z";
+  }
+  if (std::isfinite(shared.relative)) {
+    EXPECT_NEAR(rep.residual, shared.relative, 1e-12 + 1e-9 * shared.relative)
+        << "the report's residual is not the data-relative residual of z";
   }
   if (rep.status == lcp_status::solved) {
     EXPECT_TRUE(is_solution(p.M, p.q, z, backend.tolerance));
@@ -235,8 +292,8 @@ lcp_status check_contract(const Backend& backend, const problem& p, const Eigen:
   }
   if (traits::guaranteed(p)) {
     EXPECT_EQ(rep.status, lcp_status::solved)
-        << nsts::to_string(rep.status) << " on a guaranteed problem, residual " << r << " after "
-        << rep.iterations << " iterations";
+        << nsts::to_string(rep.status) << " on a guaranteed problem, residual " << shared.relative
+        << " (scaled " << r << ") after " << rep.iterations << " iterations";
   }
   if (rep.status == lcp_status::solved && p.error_factor > 0.0 && p.solution.size() == p.n()) {
     // ‖z − z*‖∞ ≤ factor · ‖min(z, w)‖∞, with the round-off of computing w on top.
@@ -263,6 +320,49 @@ void check_all_starts(const Backend& backend, const problem& p) {
 template <class Backend>
 void check_all_starts(const Backend& backend, const std::vector<problem>& ps) {
   for (const problem& p : ps) check_all_starts(backend, p);
+}
+
+/// The statuses a backend may end with on a problem without a solution: a failure with finite
+/// output (no solution found or proved, Lemke's ray, the cap, a diverging iterate that only
+/// the data-relative measure rejects, or not applicable to the matrix class, e.g. PGS for
+/// W_ii ≤ 0).
+inline bool is_failure_on_infeasible(lcp_status s) {
+  return s == lcp_status::no_solution || s == lcp_status::ray_termination ||
+         s == lcp_status::iteration_limit || s == lcp_status::roundoff_limited ||
+         s == lcp_status::not_applicable;
+}
+
+/// The infeasible positive semidefinite family (lcp_catalogue.hpp, infeasible_psd_family) with
+/// the problems this backend can afford: all of them, except for enumeration, which tries all
+/// 2ⁿ bases on a problem without a solution (n ≤ 12 here: 4096 bases).
+template <class Backend>
+std::vector<problem> affordable_infeasible_family() {
+  std::vector<problem> out;
+  for (problem& p : cat::infeasible_psd_family())
+    if (p.n() <= backend_traits<Backend>::max_n_without_solution) out.push_back(std::move(p));
+  return out;
+}
+
+/// Every problem of the catalogue up to n = 200 (the n = 1000 one is left to the contract
+/// test: a few seconds per solve for some backends, and the property test solves each problem
+/// at four tolerances), feasible and infeasible.
+template <class Backend>
+std::vector<problem> property_catalogue() {
+  std::vector<problem> all = cat::trivial_problems();
+  for (auto&& family : {cat::diagonal_problems(), cat::p_matrix_problems(),
+                        cat::delassus_psd_problems(), cat::degenerate_spd_problems(),
+                        cat::infeasible_problems(), affordable_infeasible_family<Backend>()}) {
+    all.insert(all.end(), family.begin(), family.end());
+  }
+  for (Eigen::Index n = 4; n <= 10; ++n) {
+    all.push_back(cat::murty(n, true));
+    all.push_back(cat::murty(n, false));
+  }
+  all.push_back(cat::delassus_spd(10, 510));
+  all.push_back(cat::delassus_spd(50, 550));
+  all.push_back(cat::delassus_spd(200, 700));
+  all.push_back(cat::ill_conditioned_spd(12, 601));
+  return all;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -353,15 +453,89 @@ TYPED_TEST_P(LcpContract, InfeasibleIsNeverSolved) {
     check_all_starts(this->backend_, p);
     Eigen::VectorXd z;
     const nsts::lcp_report rep = this->backend_.solve(p.M, p.q, z);
-    // Failure with finite output: no solution found, the cap reached, or (a backend that
-    // only applies to a matrix class, e.g. PGS for W_ii > 0) not applicable to this matrix.
-    EXPECT_TRUE(rep.status == lcp_status::no_solution ||
-                rep.status == lcp_status::iteration_limit ||
-                rep.status == lcp_status::not_applicable)
+    EXPECT_TRUE(is_failure_on_infeasible(rep.status))
         << p.name << ": " << nsts::to_string(rep.status);
     if (p.n() <= backend_traits<TypeParam>::max_n) {
       EXPECT_EQ(z.size(), p.n()) << p.name;
       EXPECT_TRUE(z.allFinite()) << p.name << ": " << z.transpose();
+    }
+  }
+}
+
+// The family the old acceptance rule failed on (the componentwise measure alone: a diverging
+// z ≈ 1e15 passed it): 190 infeasible positive semidefinite problems, n = 2 … 20, from every
+// start, at the backend's default tolerance.
+TYPED_TEST_P(LcpContract, InfeasiblePsdFamilyIsNeverSolved) {
+  std::map<std::string, int> outcomes;
+  for (const problem& p : affordable_infeasible_family<TypeParam>()) {
+    check_all_starts(this->backend_, p);
+    Eigen::VectorXd z;
+    const nsts::lcp_report rep = this->backend_.solve(p.M, p.q, z);
+    EXPECT_TRUE(is_failure_on_infeasible(rep.status))
+        << p.name << ": " << nsts::to_string(rep.status);
+    ++outcomes[nsts::to_string(rep.status)];
+  }
+  std::string summary;
+  for (const auto& [status, count] : outcomes) {
+    summary += " " + status + " " + std::to_string(count);
+  }
+  std::cout << "[ measure  ] infeasible PSD family, cold starts:" << summary << "\n";
+}
+
+// The property: at every tolerance of `tolerances`, on every problem of the catalogue (feasible
+// or not, n ≤ 200), a reported `solved` passes independently_solves, and a problem without a
+// solution is never `solved` below its infeasibility margin (above it some z does pass the
+// independent check, so the rule may accept it: see lcp_catalogue.hpp).
+TYPED_TEST_P(LcpContract, SolvedAlwaysPassesAnIndependentCheck) {
+  constexpr double tolerances[] = {1e-10, 1e-6, 1e-3, 0.5};
+  const std::vector<problem> ps = property_catalogue<TypeParam>();
+  int solved = 0, refused = 0;
+  for (const double tol : tolerances) {
+    TypeParam backend = this->backend_;
+    backend.tolerance = tol;
+    for (const problem& p : ps) {
+      for (int start = 0; start < 2; ++start) {
+        SCOPED_TRACE(p.name + " (n = " + std::to_string(p.n()) + "), tolerance " +
+                     std::to_string(tol) + (start == 0 ? ", empty start" : ", garbage start"));
+        Eigen::VectorXd z = start == 0 ? Eigen::VectorXd() : garbage_start(p.n());
+        const nsts::lcp_report rep = backend.solve(p.M, p.q, z);
+        if (rep.status == lcp_status::not_applicable) continue;
+        ASSERT_EQ(z.size(), p.n());
+        EXPECT_TRUE(z.allFinite()) << nsts::to_string(rep.status);
+        if (rep.ok()) {
+          ++solved;
+          EXPECT_TRUE(independently_solves(p.M, p.q, z, tol));
+        }
+        if (p.has(cat::infeasible)) {
+          ASSERT_GT(p.infeasibility_margin, 0.0) << "an infeasible problem without its margin";
+          if (tol < p.infeasibility_margin) {
+            EXPECT_FALSE(rep.ok()) << "solved a problem without a solution";
+            ++refused;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(solved, 0);
+  EXPECT_GT(refused, 0);
+}
+
+// A tolerance outside [0, 1) is bad input, whatever the problem (the q ≥ 0 shortcut included);
+// z comes back finite. (Block pivoting also refuses 0, its feasibility slack: its own test.)
+TYPED_TEST_P(LcpContract, ToleranceOutsideItsRangeIsBadInput) {
+  const Eigen::Index n = std::min<Eigen::Index>(3, backend_traits<TypeParam>::max_n);
+  const Eigen::MatrixXd M = 2.0 * Eigen::MatrixXd::Identity(n, n);
+  for (const double tol : {nan, -1e-12, -1.0, 1.0, 1.5, inf}) {
+    for (const double sign : {-1.0, 1.0}) {
+      SCOPED_TRACE("tolerance " + std::to_string(tol) + (sign < 0 ? ", q < 0" : ", q > 0"));
+      TypeParam backend = this->backend_;
+      backend.tolerance = tol;
+      const Eigen::VectorXd q = Eigen::VectorXd::Constant(n, sign);
+      Eigen::VectorXd z = Eigen::VectorXd::Constant(n, 4.0);
+      const nsts::lcp_report rep = backend.solve(M, q, z);
+      EXPECT_EQ(rep.status, lcp_status::bad_input) << nsts::to_string(rep.status);
+      EXPECT_EQ(z.size(), n);
+      EXPECT_TRUE(z.allFinite());
     }
   }
 }
@@ -451,16 +625,18 @@ struct siconos_file {
 // Lemke's outcomes: it solves every file with a solution except CPS_3, whose M ≥ 0 has a zero
 // diagonal: after the first pivot (on z₀, row r), z_r enters with column −M(:, r) +
 // (d / d_r) M_rr = −M(:, r) ≤ 0, a ray, for every covering vector d > 0 — CPS_3 is outside the
-// classes Lemke guarantees (it is copositive, not copositive-plus).
+// classes Lemke guarantees (it is copositive, not copositive-plus), so its `ray_termination`
+// proves nothing (it has three solutions); on Pang_isolated_sol_perturbed, which has none, the
+// same status.
 const siconos_file siconos_files[] = {
     {"siconos_CPS_1.lcp", cat::solvable, lcp_status::solved},
     {"siconos_CPS_2.lcp", cat::solvable, lcp_status::solved},
-    {"siconos_CPS_3.lcp", cat::solvable, lcp_status::no_solution},
+    {"siconos_CPS_3.lcp", cat::solvable, lcp_status::ray_termination},
     {"siconos_CPS_4.lcp", cat::solvable, lcp_status::solved},
     {"siconos_CPS_4bis.lcp", cat::solvable, lcp_status::solved},
     {"siconos_CPS_5.lcp", cat::solvable, lcp_status::solved},
     {"siconos_Pang_isolated_sol.lcp", cat::solvable, lcp_status::solved},
-    {"siconos_Pang_isolated_sol_perturbed.lcp", cat::infeasible, lcp_status::no_solution},
+    {"siconos_Pang_isolated_sol_perturbed.lcp", cat::infeasible, lcp_status::ray_termination},
     {"siconos_deudeu.lcp", cat::solvable, lcp_status::solved},
     {"siconos_enum_fails.lcp", cat::solvable, lcp_status::solved},
     {"siconos_exp_murty.lcp", cat::solvable, lcp_status::solved},
@@ -499,7 +675,10 @@ TYPED_TEST_P(LcpContract, SiconosCollection) {
 REGISTER_TYPED_TEST_SUITE_P(LcpContract, Trivial, Diagonal, NonsymmetricPMatrices,
                             MurtyUpperTriangular, DelassusSpd10, DelassusSpd50, DelassusSpd200,
                             DelassusSpd1000, IllConditionedSpd, RedundantContacts, Degenerate,
-                            InfeasibleIsNeverSolved, NonFiniteInputIsReportedWithFiniteOutput,
-                            AcceptsEigenExpressions, SiconosCollection);
+                            InfeasibleIsNeverSolved, InfeasiblePsdFamilyIsNeverSolved,
+                            SolvedAlwaysPassesAnIndependentCheck,
+                            ToleranceOutsideItsRangeIsBadInput,
+                            NonFiniteInputIsReportedWithFiniteOutput, AcceptsEigenExpressions,
+                            SiconosCollection);
 
 }  // namespace

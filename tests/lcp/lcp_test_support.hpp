@@ -16,7 +16,8 @@
 namespace nsts_test {
 
 /// Success when z solves the LCP to `tol`, checked coefficient by coefficient (z ≥ −tol,
-/// w ≥ −tol, |z_i w_i| ≤ tol·max(1, |z_i|, |w_i|)) and by the shared natural-map residual.
+/// w ≥ −tol, |z_i w_i| ≤ tol·max(1, |z_i|, |w_i|), tol scaled by max(1, ‖q‖∞)) and by the
+/// shared acceptance rule (lcp_residual_value::within).
 template <class MatW, class VecQ, class VecZ>
 ::testing::AssertionResult solves_lcp(const MatW& W, const VecQ& q, const VecZ& z,
                                       double tol = 1e-10) {
@@ -34,8 +35,11 @@ template <class MatW, class VecQ, class VecZ>
                                            << " (z = " << z.transpose() << ")";
     }
   }
-  const double r = nsts::lcp_residual(W, q, z).scaled;
-  if (!(r <= tol)) return ::testing::AssertionFailure() << "scaled residual " << r;
+  const nsts::lcp_residual_value r = nsts::lcp_residual(W, q, z);
+  if (!r.within(tol)) {
+    return ::testing::AssertionFailure()
+           << "shared residual: relative " << r.relative << ", scaled " << r.scaled;
+  }
   return ::testing::AssertionSuccess();
 }
 

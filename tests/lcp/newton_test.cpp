@@ -75,7 +75,8 @@ TEST(NewtonLcp, HandSolvedProblems) {
     EXPECT_NEAR(z(0), 4.0 / 3.0, 1e-9);
     EXPECT_NEAR(z(1), 7.0 / 3.0, 1e-9);
     EXPECT_TRUE(solves_lcp(W, q, z));
-    EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).scaled);
+    EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).relative);
+    EXPECT_EQ(r.residual_scaled, nsts::lcp_residual(W, q, z).scaled);
   }
   {  // [[4, 1, 0], [1, 4, 1], [0, 1, 4]], q = (−3, 1, −3): z = (¾, 0, ¾).
     Eigen::Matrix3d W;
@@ -262,7 +263,8 @@ TEST(NewtonLcp, IterationCapReportsIterationLimitWithFiniteZ) {
   EXPECT_EQ(r.status, lcp_status::iteration_limit);
   EXPECT_EQ(r.iterations, 1);
   EXPECT_TRUE(z.allFinite());
-  EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).scaled);
+  EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).relative);
+  EXPECT_EQ(r.residual_scaled, nsts::lcp_residual(W, q, z).scaled);
   newton.max_iterations = 0;
   EXPECT_EQ(newton.solve(W, q, z).status, lcp_status::iteration_limit);
   EXPECT_TRUE(z.allFinite());
@@ -304,8 +306,11 @@ TEST(NewtonLcp, BadInputAndNotApplicable) {
     EXPECT_EQ(z, Eigen::Vector2d::Zero()) << what;
   };
   nsts::newton_lcp<> n;
-  n.tolerance = -1.0;
-  expect_bad(n, "tolerance");
+  for (double t : {-1.0, 1.0, 3.0, nan, inf}) {
+    n = {};
+    n.tolerance = t;
+    expect_bad(n, "tolerance");
+  }
   n = {};
   n.max_iterations = -2;
   expect_bad(n, "max_iterations");

@@ -130,7 +130,8 @@ TEST(PgsLcp, HandSolvedTwoByTwo) {
     EXPECT_NEAR(z(0), 4.0 / 3.0, 1e-9);
     EXPECT_NEAR(z(1), 7.0 / 3.0, 1e-9);
     EXPECT_TRUE(solves_lcp(W, q, z));
-    EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).scaled);
+    EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).relative);
+    EXPECT_EQ(r.residual_scaled, nsts::lcp_residual(W, q, z).scaled);
   }
   {  // q = (−1, 2): z = (½, 0), w = (0, 5/2); Gauss–Seidel from 0 hits it in one sweep.
     const Eigen::Vector2d q(-1.0, 2.0);
@@ -304,8 +305,10 @@ TEST(PgsLcp, IterationCapReportsIterationLimitWithFiniteZ) {
   ASSERT_EQ(z.size(), 30);
   EXPECT_TRUE(z.allFinite());
   EXPECT_GE(z.minCoeff(), 0.0);
-  EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).scaled);
+  EXPECT_EQ(r.residual, nsts::lcp_residual(W, q, z).relative);
+  EXPECT_EQ(r.residual_scaled, nsts::lcp_residual(W, q, z).scaled);
   EXPECT_GT(r.residual, pgs.tolerance);
+  EXPECT_GT(r.residual_scaled, pgs.tolerance);
 }
 
 TEST(PgsLcp, InfeasibleProblemsAreNeverSolvedNorNaN) {
@@ -342,10 +345,25 @@ TEST(PgsLcp, InfeasibleProblemsAreNeverSolvedNorNaN) {
     const auto r = nsts::pgs_lcp<>{}.solve(W, q, z);
     EXPECT_EQ(r.status, lcp_status::iteration_limit);
     EXPECT_TRUE(z.allFinite());
-    // Some w_i ≤ −1 whatever z: the absolute residual stays ≥ 1, while the relative one falls
-    // like 1/‖z‖ as z drifts (5e-5 after the 10⁴ sweeps), far above the tolerance.
+    // Some w_i ≤ −1 whatever z: the absolute and data-relative residuals stay ≥ 1, while the
+    // componentwise one falls like 1/‖z‖ as z drifts (5e-5 after the 10⁴ sweeps), still far
+    // above the tolerance.
     EXPECT_GE(nsts::lcp_residual(W, q, z).absolute, 1.0 - 1e-12);
-    EXPECT_GT(r.residual, 1e4 * nsts::pgs_lcp<>{}.tolerance);
+    EXPECT_GE(r.residual, 1.0 - 1e-12);
+    EXPECT_GT(r.residual_scaled, 1e4 * nsts::pgs_lcp<>{}.tolerance);
+    // At a looser tolerance the componentwise measure alone passes (z ≈ (2e4, 2e4),
+    // w = (−2, 0): 2 / (1 + 2‖z‖∞) ≈ 5e-5 ≤ 1e-3; the old rule returned `solved` here). The
+    // data-relative one (2) does not: roundoff_limited, the iterate returned.
+    nsts::pgs_lcp<> loose;
+    loose.tolerance = 1e-3;
+    z.resize(0);
+    const auto rl = loose.solve(W, q, z);
+    EXPECT_EQ(rl.status, lcp_status::roundoff_limited);
+    EXPECT_EQ(rl.iterations, loose.max_iterations) << "it sweeps on: the rule never holds";
+    EXPECT_LE(rl.residual_scaled, 1e-3);
+    EXPECT_GE(rl.residual, 1.0 - 1e-12);
+    EXPECT_GT(z.minCoeff(), 1e3);
+    EXPECT_TRUE(z.allFinite());
   }
   {  // Symmetric indefinite with no solution: the iterates grow geometrically until w
      // overflows; the sweeps stop early and z = 0 comes back (W z + q stays finite).
@@ -390,6 +408,8 @@ TEST(PgsLcp, BadInputAndNotApplicable) {
     Eigen::VectorXd z;
     EXPECT_EQ(pgs.solve(W, q, z).status, lcp_status::bad_input);
     pgs.tolerance = nan;
+    EXPECT_EQ(pgs.solve(W, q, z).status, lcp_status::bad_input);
+    pgs.tolerance = 1.0;  // would accept z = 0 on a problem without a solution
     EXPECT_EQ(pgs.solve(W, q, z).status, lcp_status::bad_input);
     pgs.tolerance = 1e-10;
     pgs.max_iterations = -1;
@@ -553,7 +573,9 @@ TEST(SparsePgsLcp, SolveActiveMatchesTheExtractedSubproblem) {
     EXPECT_TRUE(solves_lcp(Waa, qa, za));
     if (k > 0) {
       EXPECT_LE((za - exact(Waa, qa)).cwiseAbs().maxCoeff(), 1e-8);
-      EXPECT_LE(std::abs(r.residual - nsts::lcp_residual(Waa, qa, za).scaled), 1e-15);
+      const auto shared = nsts::lcp_residual(Waa, qa, za);
+      EXPECT_LE(std::abs(r.residual_scaled - shared.scaled), 1e-15);
+      EXPECT_LE(std::abs(r.residual - shared.relative), 1e-15);
     }
   }
 }

@@ -40,7 +40,24 @@ TEST(ScalarLcp, PositiveWNegativeQ) {
   EXPECT_EQ(r3.status, lcp_status::solved);
   EXPECT_DOUBLE_EQ(z(0), 1.0 / 3.0);
   EXPECT_LE(r3.residual, 1e-12);
+  EXPECT_LE(r3.residual_scaled, 1e-12);
   EXPECT_TRUE(solves_lcp(mat1(3.0), mat1(-1.0), z));
+}
+
+// The residual written out for n = 1 is the generic one, in both measures (including q = 0 and
+// the no-solution branch, where z = 0 leaves |min(0, q)| = |q|).
+TEST(ScalarLcp, InlineResidualIsTheSharedOne) {
+  for (double W : {3.0, 1e-3, 0.0, -2.0}) {
+    for (double q : {-1.0, -1e-11, 0.0, 2.0}) {
+      SCOPED_TRACE(::testing::Message() << "W = " << W << ", q = " << q);
+      Eigen::VectorXd z;
+      const auto r = solve1(W, q, z);
+      const auto shared = nsts::lcp_residual(mat1(W), mat1(q), z);
+      EXPECT_EQ(r.residual, shared.relative);
+      EXPECT_EQ(r.residual_scaled, shared.scaled);
+      EXPECT_EQ(r.ok(), shared.within(nsts::scalar_lcp{}.tolerance));
+    }
+  }
 }
 
 TEST(ScalarLcp, NonNegativeQGivesZero) {
@@ -66,6 +83,7 @@ TEST(ScalarLcp, NonPositiveWWithNegativeQHasNoSolution) {
     EXPECT_TRUE(std::isfinite(z(0)));
     EXPECT_EQ(z(0), 0.0);
     EXPECT_TRUE(std::isfinite(r.residual));
+    EXPECT_EQ(r.residual, 1.0);  // z = 0: |min(0, q)| / |q|
     EXPECT_GT(nsts::lcp_residual(mat1(W), mat1(-1.0), z).scaled, 1e-12);
   }
 }

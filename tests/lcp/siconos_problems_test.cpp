@@ -137,7 +137,7 @@ TEST_P(SiconosLcp, EnumerativeBackend) {
   switch (c.outcome) {
     case expect::solved: {
       ASSERT_EQ(r.status, lcp_status::solved) << nsts::to_string(r.status);
-      EXPECT_LE(nsts::lcp_residual(p.W, p.q, z).scaled, 1e-10);
+      EXPECT_TRUE(nsts::lcp_residual(p.W, p.q, z).within(1e-10));
       EXPECT_TRUE(nsts_test::solves_lcp(p.W, p.q, z));
       if (!c.unique_solution.empty()) {
         ASSERT_EQ(static_cast<long>(c.unique_solution.size()), c.n);

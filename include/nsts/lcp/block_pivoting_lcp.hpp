@@ -55,9 +55,12 @@ struct bpp_iterate {
 
 /// Block principal pivoting on a problem of size `k` given by two operations:
 /// `solve_free(free, z)` sets z_F = −W_FF⁻¹ q_F and z = 0 off F (false: W_FF is singular), and
-/// `apply(z, w, δ)` sets w = W z + q and the slack δ_i = tolerance · (|q_i| + Σ_j |W_ij||z_j|)
-/// (the shared residual's componentwise scale). An index is infeasible when z_i < −δ_i on F or
-/// w_i < −δ_i off it. All infeasible indices
+/// `apply(z, w, δ)` sets w = W z + q and the slack
+/// δ_i = tolerance · min(|q_i| + Σ_j |W_ij||z_j|, ‖q‖∞): the smaller of the shared residual's
+/// two scales (lcp_result.hpp), so that an index is resolved at its own scale (a contact at 1e-11
+/// next to one at 1) and a diverging z (an inconsistent singular W_FF, an infeasible problem)
+/// cannot make itself look feasible — δ_i ≤ tolerance · ‖q‖∞ whatever |z|. An index is
+/// infeasible when z_i < −δ_i on F or w_i < −δ_i off it. All infeasible indices
 /// switch sides while their count keeps falling, or for `trials` more iterations without
 /// progress; then only the largest one (Murty's rule), which terminates for every P-matrix.
 /// A block step also frees the binding indices off F (|w_i| ≤ δ_i): on a chain of contacts
@@ -282,10 +285,12 @@ void set_zero(Eigen::MatrixBase<VecZ>& z, Eigen::Index n) {
 /// backend object is therefore not to be used from two threads at once (copy it: a copy
 /// copies the workspace).
 ///
-/// **Tunables.** `tolerance` (scaled natural-map residual accepted as solved, also the
-/// feasibility slack δ_i = tolerance · (|q_i| + Σ_j |W_ij||z_j|)), `max_iterations` (factorizations),
-/// `trials` (block iterations allowed without progress before Murty's rule). The status always
-/// comes from the shared lcp_residual of the returned z. Start: z = 0 at once when q ≥ 0
+/// **Tunables** (outside their range: `bad_input`). `tolerance` ∈ (0, 1): the tolerance of the
+/// shared acceptance rule (lcp_residual_value::within), also the feasibility slack
+/// δ_i = tolerance · min(|q_i| + Σ_j |W_ij||z_j|, ‖q‖∞) (data-based: it does not grow with z);
+/// `max_iterations` ≥ 1 (factorizations); `trials` ≥ 0 (block iterations allowed without
+/// progress before Murty's rule). The status always comes from the shared rule applied to the
+/// returned z (lcp_classify). Start: z = 0 at once when q ≥ 0
 /// (0 iterations, any W); otherwise F starts as {i : w_i ≤ δ_i} at the z given on entry
 /// (projected on z ≥ 0; z = 0 when it is empty or not finite): the constraints the warm start
 /// leaves binding or violated. At a solution that is its support plus its degenerate indices
@@ -296,13 +301,18 @@ void set_zero(Eigen::MatrixBase<VecZ>& z, Eigen::Index n) {
 /// 127 on average, its first solve leaving most of F negative.
 ///
 /// **Failure.** `bad_input` for bad tunables or non-finite W or q; `not_applicable` for a
-/// non-square or mis-sized W, a mask of the wrong size, or a singular W_FF; `iteration_limit`
-/// when the cap is reached or the final residual exceeds the tolerance (ill-conditioning). z is
-/// finite on every return (zero on failure).
+/// non-square or mis-sized W, a mask of the wrong size, or a singular W_FF; `roundoff_limited`
+/// when the final basis' z satisfies the componentwise measure but not the data-relative one
+/// (z is that candidate: a solution huge against q, or the garbage solve of an inconsistent
+/// W_FF on a problem without a solution — the infeasible PSD problems of the contract suite end
+/// here or in `iteration_limit`); `iteration_limit` when the cap is reached or the final
+/// residual exceeds the tolerance in the componentwise measure too (ill-conditioning). z is
+/// finite on every return (zero on the other failures).
 struct block_pivoting_lcp {
   /// Largest problem this backend accepts (any).
   static constexpr int max_size = dynamic;
-  /// Scaled natural-map residual (lcp_residual) accepted as solved; also the feasibility slack.
+  /// Tolerance of the shared acceptance rule (lcp_residual_value::within), in (0, 1); also
+  /// sets the feasibility slack δ (see **Tunables**).
   double tolerance = 1e-10;
   /// Cap on the number of iterations (one factorization each).
   int max_iterations = 1000;
@@ -321,7 +331,7 @@ struct block_pivoting_lcp {
     const auto fail = [&](lcp_status s) {
       z.derived().setZero(n);
       rep.status = s;
-      rep.residual = W.rows() == n && W.cols() == n ? lcp_residual(W, q, z).scaled : 0.0;
+      if (W.rows() == n && W.cols() == n) rep.set_residual(lcp_residual(W, q, z));
       return rep;
     };
     if (W.rows() != n || W.cols() != n) return fail(lcp_status::not_applicable);
@@ -353,10 +363,12 @@ struct block_pivoting_lcp {
       for (Eigen::Index a = 0; a < nf; ++a) zz(f(a)) = x(a);
       return true;
     };
+    const double q_max = n > 0 ? qd.cwiseAbs().maxCoeff() : 0.0;
+    const double data_scale = q_max > 0.0 ? q_max : 1.0;  // ‖q‖∞, 1 when q = 0
     const auto apply = [&](const auto& zz, auto& ww, auto& dd) {
       ww.noalias() = Wd * zz + qd;
       dd.noalias() = Wd.cwiseAbs() * zz.cwiseAbs();
-      dd = tolerance * (dd + qd.cwiseAbs());
+      dd = tolerance * (dd + qd.cwiseAbs()).cwiseMin(data_scale);
     };
     detail::bpp_iterate it;
     Eigen::VectorXd res_w, res_s;
@@ -428,7 +440,7 @@ struct block_pivoting_lcp {
         (Wa.nonZeros() > 0 && !Wa.coeffs().allFinite())) {
       za.setZero();
       rep.status = lcp_status::bad_input;
-      rep.residual = lcp_residual(Wa, qa, za, res_w, res_s).scaled;
+      rep.set_residual(lcp_residual(Wa, qa, za, res_w, res_s));
       return scatter(rep);
     }
     if (k == 0) return scatter(rep);
@@ -488,11 +500,13 @@ struct block_pivoting_lcp {
       for (Eigen::Index b = 0; b < nf; ++b) zz(f(b)) = x(b);
       return true;
     };
+    const double qa_max = qa.cwiseAbs().maxCoeff();  // k > 0 here
+    const double data_scale = qa_max > 0.0 ? qa_max : 1.0;
     const auto apply = [&](const auto& zz, auto& ww, auto& dd) {
       ww = qa;
       ww.noalias() += Wa * zz;
       dd.noalias() = Wa.cwiseAbs() * zz.cwiseAbs();
-      dd = tolerance * (dd + qa.cwiseAbs());
+      dd = tolerance * (dd + qa.cwiseAbs()).cwiseMin(data_scale);
     };
     rep = finish(Wa, qa, za, ws.it, res_w, res_s, solve_free, apply, rep);
     return scatter(rep);
@@ -500,7 +514,8 @@ struct block_pivoting_lcp {
 
  private:
   bool tunables_valid() const {
-    return tolerance > 0.0 && std::isfinite(tolerance) && max_iterations >= 1 && trials >= 0;
+    return tolerance > 0.0 && lcp_tolerance_valid(tolerance) && max_iterations >= 1 &&
+           trials >= 0;
   }
 
   /// Work storage of solve_active, reused from call to call (see the class comment).
@@ -523,7 +538,7 @@ struct block_pivoting_lcp {
     if (q.size() == 0 || q.minCoeff() >= 0.0) {  // z = 0 solves, whatever W
       detail::set_zero(z, q.size());
       rep.iterations = 0;
-      rep.residual = lcp_residual(W, q, z, res_w, res_s).scaled;
+      rep.set_residual(lcp_residual(W, q, z, res_w, res_s));
       rep.status = lcp_status::solved;
       return rep;
     }
@@ -539,19 +554,21 @@ struct block_pivoting_lcp {
     it.free() = w0.array() <= delta0.array();
     const lcp_status s = detail::block_pivoting(it, trials, max_iterations, rep.iterations,
                                                 solve_free, apply);
+    // The feasible basis' z under the shared rule: solved, roundoff_limited (z is kept), or
+    // iteration_limit (the final residual misses the tolerance: z = 0).
+    rep.status = s == lcp_status::solved ? lcp_status::iteration_limit : s;
+    lcp_residual_value r;
     if (s == lcp_status::solved && z0.allFinite()) {
+      r = lcp_residual(W, q, z0, res_w, res_s);
+      rep.status = lcp_classify(r, tolerance, lcp_status::iteration_limit);
+    }
+    if (rep.status == lcp_status::solved || rep.status == lcp_status::roundoff_limited) {
       z.derived() = z0;
     } else {
       detail::set_zero(z, q.size());
+      r = lcp_residual(W, q, z, res_w, res_s);
     }
-    rep.residual = lcp_residual(W, q, z, res_w, res_s).scaled;
-    if (s == lcp_status::not_applicable) {
-      rep.status = s;
-    } else {
-      rep.status = s == lcp_status::solved && rep.residual <= tolerance
-                       ? lcp_status::solved
-                       : lcp_status::iteration_limit;
-    }
+    rep.set_residual(r);
     return rep;
   }
 };

@@ -12,14 +12,21 @@ namespace nsts {
 
 /// Enumeration of the `2ⁿ` complementary bases: for each support `S ⊆ {1..n}` solve
 /// `W_SS z_S = −q_S` (full-pivoting LU, so singular principal submatrices with a consistent
-/// right-hand side are handled), set `z_{S^c} = 0`, and accept the first candidate whose scaled
-/// natural-map residual is within `tolerance`.
+/// right-hand side are handled), set `z_{S^c} = 0`, and accept the first candidate that passes
+/// the shared acceptance rule (lcp_residual_value::within: data-relative and componentwise
+/// natural-map residuals both within `tolerance`).
 ///
 /// Guarantees: finds a solution whenever one exists with a principal submatrix solve accurate
 /// to the tolerance — every matrix class, including singular positive semidefinite Delassus
-/// matrices (redundant contacts). Reports `no_solution` (z = 0) when no basis passes, never a
-/// NaN. Cost `O(2ⁿ n³)`: meant for `n ≤ 12` or so; `n > max_enumerated` is `not_applicable`.
-/// Supports are tried by increasing size, the warm-start support (`z > 0` on entry) first.
+/// matrices (redundant contacts). When no basis passes: `roundoff_limited` with the best
+/// candidate whose componentwise residual is within the tolerance, if there is one (a solution
+/// so large against q that round-off in w exceeds tolerance · ‖q‖∞, or, on a problem without a
+/// solution, the solve of an inconsistent singular W_SS); otherwise `no_solution` (z = 0): every
+/// complementary basis was tried, so there is no solution to the tolerance. Never a NaN. Cost
+/// `O(2ⁿ n³)`: meant for `n ≤ 12` or so; `n > max_enumerated` is `not_applicable`. Supports are
+/// tried by increasing size, the warm-start support (`z > 0` on entry) first.
+///
+/// Tunables: `tolerance` ∈ [0, 1) (else `bad_input`, z = 0).
 ///
 /// @tparam MaxN compile-time bound on n (`nsts::dynamic` for none); fixed bounds never allocate.
 template <int MaxN = dynamic>
@@ -27,7 +34,7 @@ struct enumerative_lcp {
   static constexpr int max_size = MaxN;
   /// Largest n enumerated.
   static constexpr int max_enumerated = 20;
-  /// Scaled residual accepted as solved.
+  /// Tolerance of the shared acceptance rule (lcp_residual_value::within), in [0, 1).
   double tolerance = 1e-10;
 
   template <class MatW, class VecQ, class VecZ>
@@ -40,7 +47,7 @@ struct enumerative_lcp {
       rep.status = lcp_status::not_applicable;
       return rep;
     }
-    if (!W.allFinite() || !q.allFinite()) {
+    if (!W.allFinite() || !q.allFinite() || !lcp_tolerance_valid(tolerance)) {
       z.derived().setZero(n);
       rep.status = lcp_status::bad_input;
       return rep;
@@ -51,16 +58,22 @@ struct enumerative_lcp {
         if (z.coeff(i) > 0.0) warm |= std::uint32_t{1} << i;
     }
     bounded_vector<MaxN> cand(n), best(n);
-    double best_res = Eigen::NumTraits<double>::infinity();
+    // best: the candidate that passes, or else the roundoff-limited one closest to passing.
+    lcp_residual_value best_res;
+    bool have_best = false;
     const auto try_support = [&](std::uint32_t s) {
       ++rep.iterations;
       candidate(W, q, s, cand);
-      const double r = lcp_residual(W, q, cand).scaled;
-      if (r < best_res) {
+      const lcp_residual_value r = lcp_residual(W, q, cand);
+      const bool pass = r.within(tolerance);
+      if (pass || (lcp_classify(r, tolerance, lcp_status::no_solution) ==
+                       lcp_status::roundoff_limited &&
+                   (!have_best || r.tolerance_needed() < best_res.tolerance_needed()))) {
         best_res = r;
         best = cand;
+        have_best = true;
       }
-      return r <= tolerance;
+      return pass;
     };
     bool found = try_support(warm);
     const std::uint32_t count = std::uint32_t{1} << n;
@@ -69,12 +82,13 @@ struct enumerative_lcp {
         if (s != warm && popcount(s) == k) found = try_support(s);
       }
     }
-    if (found) {
+    if (have_best) {
       z.derived() = best;
-      rep.residual = best_res;
+      rep.set_residual(best_res);
+      rep.status = lcp_classify(best_res, tolerance, lcp_status::no_solution);
     } else {
       z.derived().setZero(n);
-      rep.residual = lcp_residual(W, q, z).scaled;
+      rep.set_residual(lcp_residual(W, q, z));
       rep.status = lcp_status::no_solution;
     }
     return rep;

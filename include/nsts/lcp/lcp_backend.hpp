@@ -7,8 +7,10 @@
 /// - `b.solve(W, q, z) -> lcp_report` for Eigen expressions `W` (n×n), `q` (n) and a
 ///   resizable vector `z`: on entry `z` may hold a warm start (size n) or be empty, on exit it
 ///   holds the backend's answer, always finite. The report's status says whether it is a
-///   solution (`solved` means the scaled natural-map residual of lcp_result.hpp is within the
-///   backend's tolerance); failure is reported, never thrown;
+///   solution (`solved` means the shared acceptance rule of lcp_result.hpp holds at the
+///   backend's tolerance: the data-relative and the componentwise natural-map residuals both
+///   within it, lcp_residual_value::within); failure is reported, never thrown. A `tolerance`
+///   that is NaN, negative or ≥ 1 is `bad_input` (lcp_tolerance_valid);
 /// - optionally, `b.reserve(n)` (const): sizes a grow-only workspace for problems up to n, so
 ///   that no later solve of at most that size allocates. The dense Moreau–Jean steppers call it
 ///   at construction with the model's contact count (lemke_lcp has it).

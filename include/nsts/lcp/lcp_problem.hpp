@@ -20,14 +20,16 @@ struct lcp_problem {
 };
 
 /// A backend's answer: `z`, `w = Mz + q`, the status, the iterations (pivots, sweeps, bases)
-/// and the shared natural-map residual of `z` (lcp_residual), absolute and componentwise
-/// relative. `z` and `w` are always finite.
+/// and the shared natural-map residual of `z` (lcp_residual) in its three measures: `solved`
+/// means `residual` and `residual_scaled` are both within the backend's tolerance
+/// (lcp_residual_value::within). `z` and `w` are always finite.
 struct lcp_result {
   Eigen::VectorXd z;
   Eigen::VectorXd w;
   lcp_status status = lcp_status::solved;
   int iterations = 0;
-  double residual = 0.0;           ///< scaled natural-map residual
+  double residual = 0.0;           ///< ‖min(z, w)‖∞ / ‖q‖∞ (data-relative; 1 for ‖q‖∞ when q = 0)
+  double residual_scaled = 0.0;    ///< maxᵢ |min(zᵢ, wᵢ)| / (|qᵢ| + Σⱼ |Mᵢⱼ||zⱼ|) (componentwise)
   double residual_absolute = 0.0;  ///< ‖min(z, w)‖∞
   bool ok() const noexcept { return status == lcp_status::solved; }
 };
@@ -51,7 +53,8 @@ lcp_result solve(const Backend& backend, const lcp_problem<Matrix>& problem,
   res.status = rep.status;
   res.iterations = rep.iterations;
   const lcp_residual_value r = lcp_residual(problem.M, problem.q, res.z);
-  res.residual = r.scaled;
+  res.residual = r.relative;
+  res.residual_scaled = r.scaled;
   res.residual_absolute = r.absolute;
   return res;
 }

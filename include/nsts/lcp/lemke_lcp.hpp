@@ -39,7 +39,7 @@ struct lemke_no_workspace {};
 /// with the covering vector `d > 0` (member `covering`; all ones when left empty). The first
 /// pivot brings the artificial variable `z₀` into the basis at the value that makes `w ≥ 0`; each
 /// later pivot brings in the complement of the variable that just left, until `z₀` leaves (a
-/// solution) or the entering column has no positive entry (a secondary ray: `no_solution`).
+/// solution) or the entering column has no positive entry (a secondary ray: `ray_termination`).
 ///
 /// **Tableau.** Dense, `n × (2n + 2)`: columns `w`, `z`, `z₀`, right-hand side, started as
 /// `[I  −W  −d  q]`. Cost `O(n²)` per pivot, typically `O(n)` pivots.
@@ -77,10 +77,20 @@ struct lemke_no_workspace {};
 ///   every `q`;
 /// - copositive-plus matrices, in particular positive semidefinite ones (symmetric or not:
 ///   singular Delassus matrices of redundant contacts, skew-symmetric parts): a solution whenever
-///   the problem is feasible, and ray termination (`no_solution`) exactly when it is infeasible;
+///   the problem is feasible, and ray termination (`ray_termination`) exactly when it is
+///   infeasible — for these matrices `ray_termination` is a proof that there is no solution
+///   (Cottle, Pang & Stone, §4.4);
 /// - strictly semimonotone matrices (e.g. nonnegative with a positive diagonal): a solution for
 ///   every `q`;
-/// - any other matrix: may end on a ray (`no_solution`) although a solution exists.
+/// - any other matrix: may end on a ray although a solution exists, so `ray_termination` proves
+///   nothing there. Example: W = [[0, 1], [1, 0]] (copositive, not copositive-plus: xᵀWx = 0 at
+///   x = e₁ but (W + Wᵀ)e₁ ≠ 0), q = (−1, −1) has the solution z = (1, 1); after the first pivot
+///   the entering column is nonpositive and Lemke stops on a ray
+///   (`LemkeLcp.RayTerminationOnACopositiveProblemWithASolution`).
+/// In floating point a ray can also come from the pivot tolerance on a nearly singular matrix,
+/// which is then no proof: W = I − (1 − 10⁻¹²) vvᵀ (v > 0 a unit vector: symmetric positive
+/// definite, condition 10¹²) with a q whose solution is about 10¹¹ ends on a ray
+/// (`LemkeLcp.NumericalRayOnANearlySingularPositiveDefiniteMatrix`).
 ///
 /// **Pivot bound.** `max_pivots` (0 = automatic, the default): `max(8192, 100·(n + 1))`. Lemke
 /// needs about `n` pivots on contact problems, but Murty's upper-triangular P-matrix takes
@@ -91,11 +101,16 @@ struct lemke_no_workspace {};
 /// **Result check.** At a terminal basis with support `S` (the basic `z`'s), one refinement
 /// step solves `W_SS z_S = −q_S` by partial-pivoting LU (that matrix is nonsingular for a
 /// complementary basis) and keeps whichever of the tableau's `z` and the refined one has the
-/// smaller residual; if that still misses the tolerance, up to three support corrections
-/// re-solve on `{i : zᵢ > 0} ∪ {i : wᵢ < 0}`, each kept only when it lowers the residual
-/// (near-ties in the ratio test can end one pivot early). `solved` is reported only when the
-/// shared scaled natural-map residual (lcp_residual) is within `tolerance`; a terminal basis
-/// that misses it (round-off on a badly conditioned problem) is reported as `no_solution`.
+/// smaller residual (lcp_residual_value::tolerance_needed: the larger of the data-relative and
+/// the componentwise measure); if that still misses the tolerance, up to three support
+/// corrections re-solve on `{i : zᵢ > 0} ∪ {i : wᵢ < 0}`, each kept only when it lowers the
+/// residual (near-ties in the ratio test can end one pivot early). `solved` is reported only
+/// when the shared acceptance rule (lcp_residual_value::within) holds at `tolerance`, whatever
+/// the way the pivoting ended; otherwise the terminal z is classified by lcp_classify:
+/// `roundoff_limited` when only the data-relative measure misses (the basis is complementary to
+/// the round-off of z's own size: a badly conditioned W with a huge solution), else
+/// `ray_termination` at a ray, `iteration_limit` at the pivot bound, and `no_solution` at a
+/// complementary basis (z₀ left) that misses the componentwise measure too.
 /// `q ≥ 0` gives `z = 0` with no pivot.
 ///
 /// **Warm start.** A warm start `z` of size `n` is used only to *guess* the solution's support
@@ -103,9 +118,13 @@ struct lemke_no_workspace {};
 /// passes the residual check; otherwise Lemke starts from the usual artificial basis. A warm
 /// start therefore never changes which problems are solved, only how fast.
 ///
-/// **Failure.** `z` is always finite: on `no_solution` or `iteration_limit` it holds the `z` part
-/// of the last basis (zero where non-finite); on `bad_input` (non-finite `W` or `q`, `W` not
-/// `n × n`, a covering vector of the wrong size or not positive) it is zero; on
+/// **Tunables** (each checked at every solve; outside its range: `bad_input`): `tolerance` ∈
+/// [0, 1); `max_pivots` ≥ 0 (0: automatic); `pivot_tolerance` ∈ [0, 1); `covering` empty or of
+/// size n with positive finite entries.
+///
+/// **Failure.** `z` is always finite: on `ray_termination`, `roundoff_limited`, `no_solution`
+/// or `iteration_limit` it holds the `z` part of the last basis (zero where non-finite); on
+/// `bad_input` (non-finite `W` or `q`, `W` not `n × n`, a tunable out of range) it is zero; on
 /// `not_applicable` (`n > MaxN`) it is left untouched.
 ///
 /// @tparam MaxN compile-time bound on n (`nsts::dynamic` for none); fixed bounds never allocate,
@@ -118,12 +137,12 @@ struct lemke_lcp {
                 "EIGEN_STACK_ALLOCATION_LIMIT; use MaxN ≤ 90 or nsts::dynamic");
   /// Largest problem this backend accepts (compile-time bound used to size active sets).
   static constexpr int max_size = MaxN;
-  /// Scaled residual accepted as solved.
+  /// Tolerance of the shared acceptance rule (lcp_residual_value::within), in [0, 1).
   double tolerance = 1e-10;
-  /// Pivot bound; 0 chooses `max(8192, 100·(n + 1))` (see pivot_limit).
+  /// Pivot bound, ≥ 0; 0 chooses `max(8192, 100·(n + 1))` (see pivot_limit).
   int max_pivots = 0;
   /// An entry `aᵢ` of the entering column is a pivot candidate only when
-  /// `aᵢ > pivot_tolerance · max(‖a‖∞, ‖W‖max, ‖d‖∞)`; otherwise it counts as zero.
+  /// `aᵢ > pivot_tolerance · max(‖a‖∞, ‖W‖max, ‖d‖∞)`; otherwise it counts as zero. In [0, 1).
   double pivot_tolerance = 1e-12;
   /// Covering vector `d` (size n, every entry positive); empty (the default) means all ones.
   bounded_vector<MaxN> covering;
@@ -166,21 +185,22 @@ struct lemke_lcp {
       return rep;
     }
     if (W.rows() != n || W.cols() != n || !W.allFinite() || !q.allFinite() ||
+        !lcp_tolerance_valid(tolerance) || max_pivots < 0 || !(pivot_tolerance >= 0.0) ||
+        !(pivot_tolerance < 1.0) ||
         (covering.size() != 0 &&
          (covering.size() != n || !covering.allFinite() || !(covering.array() > 0.0).all()))) {
       z.derived().setZero(n);
       rep.status = lcp_status::bad_input;
       if (n == W.rows() && n == W.cols()) {
         auto f = frame(n);
-        rep.residual = residual(W, q, z, f);
+        rep.set_residual(residual(W, q, z, f));
       } else {
-        rep.residual = std::numeric_limits<double>::infinity();
+        rep.residual = rep.residual_scaled = std::numeric_limits<double>::infinity();
       }
       return rep;
     }
     if (n == 0 || q.minCoeff() >= 0.0) {  // trivial: z = 0, w = q ≥ 0
       z.derived().setZero(n);
-      rep.residual = 0.0;
       return rep;
     }
     auto f = frame(n);
@@ -272,11 +292,12 @@ struct lemke_lcp {
     }
   }
 
-  /// The scaled natural-map residual of `z` (lcp_residual), its work vectors in the frame.
+  /// The shared natural-map residual of `z` (lcp_residual), its work vectors in the frame.
   template <class MatW, class VecQ, class VecZ, class Frame>
-  static double residual(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
-                         const Eigen::MatrixBase<VecZ>& z, Frame& f) {
-    return lcp_residual(W, q, z, f.w, f.s).scaled;
+  static lcp_residual_value residual(const Eigen::MatrixBase<MatW>& W,
+                                     const Eigen::MatrixBase<VecQ>& q,
+                                     const Eigen::MatrixBase<VecZ>& z, Frame& f) {
+    return lcp_residual(W, q, z, f.w, f.s);
   }
 
   /// Solves `A x = b` in place (`A` overwritten by its LU factors, `b` by `x`) by Gaussian
@@ -315,11 +336,12 @@ struct lemke_lcp {
   }
 
   /// Solves `W_SS z_S = −q_S` on the support `S = f.support(0..k−1)` (sorted indices),
-  /// `z_{S^c} = 0`, into `f.zr`; returns its scaled residual (infinite, with `f.zr` zero, when
-  /// the solve is not finite).
+  /// `z_{S^c} = 0`, into `f.zr`; returns its residual (infinite, with `f.zr` zero, when the
+  /// solve is not finite).
   template <class MatW, class VecQ, class Frame>
-  static double support_solve(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
-                              Eigen::Index k, Frame& f) {
+  static lcp_residual_value support_solve(const Eigen::MatrixBase<MatW>& W,
+                                          const Eigen::MatrixBase<VecQ>& q, Eigen::Index k,
+                                          Frame& f) {
     f.zr.setZero();
     if (k > 0) {
       auto Wss = f.lu.topLeftCorner(k, k);
@@ -328,7 +350,10 @@ struct lemke_lcp {
         for (Eigen::Index b = 0; b < k; ++b) Wss(a, b) = W.coeff(f.support(a), f.support(b));
         rhs(a) = -q.coeff(f.support(a));
       }
-      if (!lu_solve_in_place(Wss, rhs)) return std::numeric_limits<double>::infinity();
+      if (!lu_solve_in_place(Wss, rhs)) {  // f.zr is still zero
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        return lcp_residual_value{inf, inf, inf};
+      }
       for (Eigen::Index a = 0; a < k; ++a) f.zr(f.support(a)) = rhs(a);
     }
     return residual(W, q, f.zr, f);
@@ -343,11 +368,11 @@ struct lemke_lcp {
     for (Eigen::Index i = 0; i < n; ++i)
       if (z.coeff(i) > 0.0) f.support(k++) = i;
     if (k == 0) return false;
-    const double r = support_solve(W, q, k, f);
-    if (!(r <= tolerance)) return false;
+    const lcp_residual_value r = support_solve(W, q, k, f);
+    if (!r.within(tolerance)) return false;
     z.derived() = f.zr;
     rep.iterations = 0;
-    rep.residual = r;
+    rep.set_residual(r);
     rep.status = lcp_status::solved;
     return true;
   }
@@ -460,7 +485,7 @@ struct lemke_lcp {
       }
       r = lex_min_ratio(T, num, divisor, eligible, m, z0_row);
       if (r < 0) {  // secondary ray
-        rep.status = lcp_status::no_solution;
+        rep.status = lcp_status::ray_termination;
         break;
       }
       leaving = basis(r);
@@ -485,11 +510,11 @@ struct lemke_lcp {
       }
     }
     if (!zt.allFinite()) zt.setZero();
-    double res = residual(W, q, zt, f);
-    if (at_solution && refine && !(res == 0.0)) {
+    lcp_residual_value res = residual(W, q, zt, f);
+    if (at_solution && refine && !(res.tolerance_needed() == 0.0)) {
       std::sort(f.support.data(), f.support.data() + k);
-      const double rr = support_solve(W, q, k, f);
-      if (rr < res) {
+      const lcp_residual_value rr = support_solve(W, q, k, f);
+      if (rr.tolerance_needed() < res.tolerance_needed()) {
         zt = f.zr;
         res = rr;
       }
@@ -500,19 +525,22 @@ struct lemke_lcp {
     // componentwise residual when |qᵢ| is that small (met: W = I, q = (−1.5, −2.3e−13), a
     // ball hitting its wall at t ≈ 2 next to one at rest). Each pass re-solves on
     // S = {i : zᵢ > 0} ∪ {i : wᵢ < 0} and keeps the result only while the residual decreases.
-    for (int pass = 0; at_solution && refine && res > tolerance && pass < 3; ++pass) {
+    for (int pass = 0; at_solution && refine && !res.within(tolerance) && pass < 3; ++pass) {
       residual(W, q, zt, f);  // f.w = W zt + q
       Eigen::Index m = 0;
       for (Eigen::Index i = 0; i < n; ++i)
         if (zt(i) > 0.0 || f.w(i) < 0.0) f.support(m++) = i;
-      const double rr = support_solve(W, q, m, f);
-      if (!(rr < res)) break;
+      const lcp_residual_value rr = support_solve(W, q, m, f);
+      if (!(rr.tolerance_needed() < res.tolerance_needed())) break;
       zt = f.zr;
       res = rr;
     }
     z.derived() = zt;
-    rep.residual = res;
-    if (at_solution) rep.status = res <= tolerance ? lcp_status::solved : lcp_status::no_solution;
+    rep.set_residual(res);
+    // The terminal z under the shared rule, whatever ended the pivoting (rep.status holds
+    // ray_termination or iteration_limit, or solved when z₀ left).
+    rep.status = lcp_classify(res, tolerance,
+                              at_solution ? lcp_status::no_solution : rep.status);
   }
 
   /// Grow-only work storage (dynamic `MaxN` only): behind the `const` solve, hence `mutable`.

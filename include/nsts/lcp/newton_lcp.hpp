@@ -51,8 +51,10 @@ inline double fischer_burmeister(double a, double b) noexcept {
 ///    singular near the solution set, the Newton step is huge along its null space and fails
 ///    the test, and gradient steps crawl; DFK's global argument carries over, since the
 ///    direction's equation bounds ‖∇ψ‖ by (‖H‖² + μ)‖d‖.
-/// Stops when the shared scaled natural-map residual (lcp_residual) of the iterate — or of its
-/// projection max(z, 0), preferred when it is as good — is within `tolerance`.
+/// Stops when the iterate — or its projection max(z, 0), preferred when it is as good — passes
+/// the shared acceptance rule (lcp_residual_value::within: the data-relative and the
+/// componentwise natural-map residuals both within `tolerance`); iterates are compared by
+/// lcp_residual_value::tolerance_needed.
 ///
 /// **Start.** When q ≥ 0, z = 0 is a solution and is returned at once (0 iterations, any W).
 /// Otherwise from the warm start `z` when it has size n and is finite, else from 0.
@@ -69,13 +71,17 @@ inline double fischer_burmeister(double a, double b) noexcept {
 ///   solution with W_αα nonsingular on its support α), the whole sequence converges to it,
 ///   eventually with full Newton steps, quadratically (DFK 1996). Otherwise no global promise.
 /// The method never returns NaN: every division is guarded, trial points with non-finite merit
-/// are rejected, and the answer is the best finite iterate seen (smallest shared residual).
+/// are rejected, and the answer is the best finite iterate seen (smallest
+/// lcp_residual_value::tolerance_needed).
 ///
 /// **Failure reporting** (never thrown; z = the best iterate unless stated):
-/// - `bad_input` (z = 0): non-finite W or q, or tunables out of range (tolerance < 0,
-///   max_iterations < 0, armijo_sigma ∉ (0, ½), backtrack_factor ∉ (0, 1),
-///   max_backtracks < 1, descent_rho ≤ 0, descent_p ≤ 2).
+/// - `bad_input` (z = 0): non-finite W or q, or tunables out of range (tolerance ∉ [0, 1) or
+///   NaN, max_iterations < 0, armijo_sigma ∉ (0, ½), backtrack_factor ∉ (0, 1),
+///   max_backtracks < 1, descent_rho ≤ 0 or not finite, descent_p ≤ 2 or not finite).
 /// - `not_applicable` (z = 0): W not n × n, or n above MaxN.
+/// - `roundoff_limited`: the best iterate meets the componentwise measure but not the
+///   data-relative one (an iterate running off to infinity on a problem without a solution, or
+///   a solution so large against q that round-off in w exceeds tolerance · ‖q‖∞).
 /// - `iteration_limit`: `max_iterations` Newton iterations without reaching the tolerance.
 /// - `no_solution`: the method stalled — ∇ψ = 0, or no step along either direction decreases ψ
 ///   — at a point that is not a solution: it found no solution. For a P₀-matrix an exactly
@@ -94,7 +100,7 @@ template <int MaxN = dynamic>
 struct newton_lcp {
   /// Largest problem this backend accepts (`nsts::dynamic`: any).
   static constexpr int max_size = MaxN;
-  /// Scaled natural-map residual (lcp_residual) accepted as solved.
+  /// Tolerance of the shared acceptance rule (lcp_residual_value::within), in [0, 1).
   double tolerance = 1e-10;
   /// Cap on the number of Newton iterations.
   int max_iterations = 100;
@@ -126,12 +132,12 @@ struct newton_lcp {
     if (!tunables_valid() || !W.allFinite() || !q.allFinite()) {
       z.derived().setZero(n);
       rep.status = lcp_status::bad_input;
-      rep.residual = lcp_residual(W, q, z).scaled;
+      rep.set_residual(lcp_residual(W, q, z));
       return rep;
     }
     if (n == 0 || q.minCoeff() >= 0.0) {  // z = 0 solves (w = q ≥ 0), whatever W
       z.derived().setZero(n);
-      rep.residual = lcp_residual(W, q, z).scaled;
+      rep.set_residual(lcp_residual(W, q, z));
       return rep;
     }
 
@@ -166,8 +172,8 @@ struct newton_lcp {
     // Keeps the better of x and max(x, 0) when it beats the best so far.
     const auto record = [&]() {
       proj = x.cwiseMax(0.0);
-      const double rp = lcp_residual(W, q, proj).scaled;
-      const double rx = lcp_residual(W, q, x).scaled;
+      const double rp = lcp_residual(W, q, proj).tolerance_needed();
+      const double rx = lcp_residual(W, q, x).tolerance_needed();
       if (rp <= rx && rp < best_res) {
         best_res = rp;
         best = proj;
@@ -236,12 +242,10 @@ struct newton_lcp {
     }
 
     z.derived() = best;
-    rep.residual = lcp_residual(W, q, z).scaled;
-    if (rep.residual <= tolerance) {
-      rep.status = lcp_status::solved;
-    } else {
-      rep.status = stalled ? lcp_status::no_solution : lcp_status::iteration_limit;
-    }
+    const lcp_residual_value r = lcp_residual(W, q, z);
+    rep.set_residual(r);
+    rep.status = lcp_classify(r, tolerance,
+                              stalled ? lcp_status::no_solution : lcp_status::iteration_limit);
     return rep;
   }
 
@@ -257,8 +261,9 @@ struct newton_lcp {
   }
 
   bool tunables_valid() const noexcept {
-    return tolerance >= 0.0 && max_iterations >= 0 && armijo_sigma > 0.0 && armijo_sigma < 0.5 &&
-           backtrack_factor > 0.0 && backtrack_factor < 1.0 && max_backtracks >= 1 &&
+    return lcp_tolerance_valid(tolerance) && max_iterations >= 0 && armijo_sigma > 0.0 &&
+           armijo_sigma < 0.5 && backtrack_factor > 0.0 && backtrack_factor < 1.0 &&
+           max_backtracks >= 1 &&
            descent_rho > 0.0 && std::isfinite(descent_rho) && descent_p > 2.0 &&
            std::isfinite(descent_p);
   }

@@ -27,10 +27,11 @@ struct psor_params {
   int max_iterations;
 };
 
-/// True when the tunables of a PSOR backend are valid: ω ∈ (0, 2), tolerance ≥ 0 (not NaN),
-/// max_iterations ≥ 0.
+/// True when the tunables of a PSOR backend are valid: ω ∈ (0, 2), tolerance ∈ [0, 1)
+/// (lcp_tolerance_valid; NaN fails both), max_iterations ≥ 0.
 inline bool psor_params_valid(const psor_params& p) noexcept {
-  return p.omega > 0.0 && p.omega < 2.0 && p.tolerance >= 0.0 && p.max_iterations >= 0;
+  return p.omega > 0.0 && p.omega < 2.0 && lcp_tolerance_valid(p.tolerance) &&
+         p.max_iterations >= 0;
 }
 
 /// Max-norm of min(z_i, w_i) over the indices with `active(i)`, infinite when a term is not
@@ -51,11 +52,13 @@ double psor_incremental_residual(const VecZ& z, const VecW& w, const Active& act
 
 /// The PSOR sweeps. On entry `z` (size n, ≥ 0, zero off the active set) is the start, `w` holds
 /// `W z + q`, `inv_diag` the inverses of the (positive) diagonal entries, `scale` is
-/// ‖q_A‖∞ (the prefilter below is tested against tolerance · scale). Callbacks: `axpy(i, delta, w)` adds `delta · W(:, i)` to w; `refresh(z, w)`
-/// recomputes `w = W z + q`; `confirm(z)` returns the scaled shared residual (lcp_residual) of z.
-/// Stops when `confirm` accepts z, after `max_iterations` sweeps, or when a value overflows
-/// (divergence); `sweeps` is the number of sweeps done. The caller takes the final status from
-/// the shared residual of z.
+/// ‖q_A‖∞ (> 0: q_A ≱ 0 here), so that the prefilter below, ‖min(z, w)‖∞ ≤ tolerance · scale on
+/// the maintained w, is the data-relative half of the shared rule. Callbacks:
+/// `axpy(i, delta, w)` adds `delta · W(:, i)` to w; `refresh(z, w)` recomputes `w = W z + q`;
+/// `confirm(z)` returns the shared residual (lcp_residual, an lcp_residual_value) of z from a
+/// fresh w. Stops when `confirm(z)` passes the shared acceptance rule (within: both measures),
+/// after `max_iterations` sweeps, or when a value overflows (divergence); `sweeps` is the number
+/// of sweeps done. The caller takes the final status from the shared residual of z.
 template <class VecZ, class VecW, class VecD, class Active, class Axpy, class Refresh,
           class Confirm>
 void psor_sweeps(const psor_params& p, VecZ& z, VecW& w, const VecD& inv_diag, const Active& active,
@@ -93,7 +96,7 @@ void psor_sweeps(const psor_params& p, VecZ& z, VecW& w, const VecD& inv_diag, c
     // were stored in z, but W z + q may overflow: the caller checks the shared residual.
     if (diverged) return;
     if (psor_incremental_residual(z, w, active) <= threshold) {
-      if (confirm(z) <= p.tolerance) return;
+      if (confirm(z).within(p.tolerance)) return;
       refresh(z, w);  // the maintained w had drifted: start again from an exact one
     } else if (sweeps % refresh_interval == 0) {
       refresh(z, w);
@@ -125,9 +128,10 @@ void projected_warm_start(Eigen::MatrixBase<VecZ>& z, Eigen::Index n) {
 ///
 /// **Stopping.** After every sweep the natural-map residual ‖min(z, w)‖∞ / ‖q‖∞ of the
 /// iterate is read off the incrementally maintained `w = W z + q` (O(n), no mat-vec); when it is
-/// within `tolerance` the shared residual lcp_residual (a fresh mat-vec; componentwise relative,
-/// so it may ask for more sweeps when components of very different sizes coexist) confirms it. The status
-/// is `solved` exactly when that shared residual of the returned z is within `tolerance`.
+/// within `tolerance` the shared acceptance rule (lcp_residual_value::within on a fresh mat-vec:
+/// the data-relative measure again and the componentwise one, which may ask for more sweeps
+/// when components of very different sizes coexist) confirms it, and the sweeps go on until it
+/// does. The status is `solved` exactly when the returned z passes that rule at `tolerance`.
 /// `iterations` counts sweeps.
 ///
 /// **Guarantees** (W_ii > 0 required; ω ∈ (0, 2); references: Cottle, Pang & Stone, *The
@@ -146,12 +150,20 @@ void projected_warm_start(Eigen::MatrixBase<VecZ>& z, Eigen::Index n) {
 /// In every case the returned z is finite and ≥ 0, `W z + q` is finite, and the status and
 /// `residual` are those of the shared residual of the returned z.
 ///
+/// **Tunables** (checked at each solve): ω ∈ (0, 2), `tolerance` ∈ [0, 1), `max_iterations` ≥ 0.
+///
 /// **Failure reporting** (never thrown):
-/// - `bad_input` (z = 0): ω outside (0, 2) or NaN, tolerance < 0 or NaN, max_iterations < 0, or
-///   non-finite W or q. (ω is a public member; it is checked at each solve, not on assignment.)
+/// - `bad_input` (z = 0): ω outside (0, 2) or NaN, tolerance outside [0, 1) or NaN,
+///   max_iterations < 0, or non-finite W or q. (The tunables are public members; they are
+///   checked at each solve, not on assignment.)
 /// - `not_applicable` (z = 0): W not n × n, n above MaxN, or (q ≱ 0 and) W_ii ≤ 0 for some i (the
 ///   update divides by it; a Delassus matrix W = Gᵀ M⁻¹ G has W_ii = G_iᵀ M⁻¹ G_i > 0 unless
 ///   constraint i has a zero gradient).
+/// - `roundoff_limited`: the last iterate (returned) meets the componentwise measure but not the
+///   data-relative one: typically z drifting off to infinity on a problem without a solution
+///   (W = [[1, −1], [−1, 1]], q = (−1, −1): z ≈ (2·10⁴, 2·10⁴) with w = (−2, 0) after 10⁴
+///   sweeps, componentwise 5e-5, data-relative 2), or a
+///   solution so large against q that round-off in w exceeds tolerance · ‖q‖∞.
 /// - `iteration_limit`: `max_iterations` sweeps without reaching the tolerance (z = the last
 ///   iterate); also when the iteration diverges: an overflow stops it early, and z = 0 is
 ///   returned when `W z + q` of the last iterate is no longer finite (so `w` stays finite).
@@ -164,7 +176,7 @@ struct pgs_lcp {
   static constexpr int max_size = MaxN;
   /// Relaxation factor ω ∈ (0, 2): 1 is Gauss–Seidel, above 1 over-relaxation.
   double omega = 1.0;
-  /// Scaled natural-map residual (lcp_residual) accepted as solved.
+  /// Tolerance of the shared acceptance rule (lcp_residual_value::within), in [0, 1).
   double tolerance = 1e-10;
   /// Cap on the number of sweeps.
   int max_iterations = 10000;
@@ -185,12 +197,12 @@ struct pgs_lcp {
     if (!detail::psor_params_valid(p) || !W.allFinite() || !q.allFinite()) {
       z.derived().setZero(n);
       rep.status = lcp_status::bad_input;
-      rep.residual = lcp_residual(W, q, z).scaled;
+      rep.set_residual(lcp_residual(W, q, z));
       return rep;
     }
     if (n == 0 || q.minCoeff() >= 0.0) {  // z = 0 solves (w = q ≥ 0), whatever W
       z.derived().setZero(n);
-      rep.residual = lcp_residual(W, q, z).scaled;
+      rep.set_residual(lcp_residual(W, q, z));
       return rep;
     }
     bounded_vector<MaxN> inv_diag(n);
@@ -199,7 +211,7 @@ struct pgs_lcp {
       if (!(d > 0.0)) {
         z.derived().setZero(n);
         rep.status = lcp_status::not_applicable;
-        rep.residual = lcp_residual(W, q, z).scaled;
+        rep.set_residual(lcp_residual(W, q, z));
         return rep;
       }
       inv_diag(i) = 1.0 / d;
@@ -213,15 +225,16 @@ struct pgs_lcp {
     refresh(z, w);
     const auto all = [](Eigen::Index) { return true; };
     const auto axpy = [&](Eigen::Index i, double delta, auto& ww) { ww += delta * W.col(i); };
-    const auto confirm = [&](const auto& zz) { return lcp_residual(W, q, zz).scaled; };
+    const auto confirm = [&](const auto& zz) { return lcp_residual(W, q, zz); };
     const double scale = q.cwiseAbs().maxCoeff();
     detail::psor_sweeps(p, z, w, inv_diag, all, scale, axpy, refresh, confirm, rep.iterations);
-    rep.residual = lcp_residual(W, q, z).scaled;
-    if (!std::isfinite(rep.residual)) {  // diverged until W z + q overflows: give back z = 0
-      z.derived().setZero(n);
-      rep.residual = lcp_residual(W, q, z).scaled;
+    lcp_residual_value r = lcp_residual(W, q, z);
+    if (!(r.absolute < Eigen::NumTraits<double>::infinity())) {
+      z.derived().setZero(n);  // diverged until W z + q overflows: give back z = 0
+      r = lcp_residual(W, q, z);
     }
-    rep.status = rep.residual <= tolerance ? lcp_status::solved : lcp_status::iteration_limit;
+    rep.set_residual(r);
+    rep.status = lcp_classify(r, tolerance, lcp_status::iteration_limit);
     return rep;
   }
 

@@ -13,13 +13,18 @@ namespace nsts {
 /// Closed form for `n = 1`: `z = max(0, −q)/W`.
 ///
 /// Guaranteed for `W > 0` (the Delassus "matrix" of one contact with positive definite mass).
-/// `W ≤ 0`: solved when `q ≥ 0` (z = 0); otherwise reported as `no_solution` with z = 0
-/// (`W = −1, q = −1` has no solution; `W = 0, q < 0` neither). Any `n ≠ 1` is `not_applicable`.
+/// `W ≤ 0`: solved when `q ≥ 0` (z = 0); otherwise reported as `no_solution` with z = 0, which
+/// is then a proof (w = W z + q ≤ q < 0 for every z ≥ 0: `W = −1, q = −1` has no solution,
+/// `W = 0, q < 0` neither). `W > 0` so small that −q/W overflows is `no_solution` too (no finite
+/// solution). Any `n ≠ 1` is `not_applicable`; a `tolerance` outside [0, 1) or non-finite W or
+/// q is `bad_input` (z = 0). `solved` follows the shared acceptance rule (lcp_result.hpp), its
+/// two measures written out for n = 1: |min(z, w)| / |q| (|min(z, w)| when q = 0) and
+/// |min(z, w)| / (|q| + |W| z).
 /// Models the LCP backend concept (see lcp_backend.hpp).
 struct scalar_lcp {
   /// Largest problem this backend accepts (compile-time bound used to size active sets).
   static constexpr int max_size = 1;
-  /// Scaled residual accepted as solved.
+  /// Tolerance of the shared acceptance rule (lcp_residual_value::within), in [0, 1).
   double tolerance = 1e-12;
 
   /// Solves `w = W z + q, 0 ≤ z ⊥ w ≥ 0`; `z` is resized to 1 and overwritten.
@@ -34,7 +39,8 @@ struct scalar_lcp {
     }
     z.derived().resize(1);
     const double w = W.coeff(0, 0), b = q.coeff(0);
-    if (!(w == w) || !(b == b) || w - w != 0.0 || b - b != 0.0) {  // NaN or infinite
+    if (!(w == w) || !(b == b) || w - w != 0.0 || b - b != 0.0 ||  // NaN or infinite
+        !lcp_tolerance_valid(tolerance)) {
       z.coeffRef(0) = 0.0;
       rep.status = lcp_status::bad_input;
       return rep;
@@ -46,26 +52,32 @@ struct scalar_lcp {
       z.coeffRef(0) = -b / w;
     } else {  // W ≤ 0, or W so small that z would overflow: no finite solution
       z.coeffRef(0) = 0.0;
-      rep.status = lcp_status::no_solution;
     }
-    rep.residual = residual(w, b, z.coeff(0));
-    if (rep.status == lcp_status::solved && !(rep.residual <= tolerance)) {
-      rep.status = lcp_status::no_solution;
-    }
+    const lcp_residual_value r = residual(w, b, z.coeff(0));
+    rep.set_residual(r);
+    rep.status = lcp_classify(r, tolerance, lcp_status::no_solution);
     return rep;
   }
 
  private:
-  // lcp_residual(W, q, z).scaled for n = 1, written out (the generic one is a loop over
-  // bounded vectors, not inlined: a fifth of a 1-DOF Moreau–Jean step).
-  NSTS_INLINE static double residual(double W, double q, double z) noexcept {
+  // lcp_residual(W, q, z) for n = 1, written out (the generic one is a loop over bounded
+  // vectors, not inlined: a fifth of a 1-DOF Moreau–Jean step). One division more than the
+  // componentwise measure alone for the data-relative one, no loop.
+  NSTS_INLINE static lcp_residual_value residual(double W, double q, double z) noexcept {
     constexpr double inf = std::numeric_limits<double>::infinity();
+    lcp_residual_value v;
     const double w = W * z + q;
     const double r = std::abs(std::min(z, w));
-    if (!(std::abs(w) < inf) || !(r < inf)) return inf;
-    if (r == 0.0) return 0.0;
+    if (!(std::abs(w) < inf) || !(r < inf)) {
+      v.absolute = v.scaled = v.relative = inf;
+      return v;
+    }
+    if (r == 0.0) return v;
+    v.absolute = r;
     const double s = std::abs(q) + std::abs(W) * std::abs(z);
-    return s > 0.0 ? r / s : inf;
+    v.scaled = s > 0.0 ? r / s : inf;
+    v.relative = q != 0.0 ? r / std::abs(q) : r;
+    return v;
   }
 };
 

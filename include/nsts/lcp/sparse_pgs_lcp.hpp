@@ -66,7 +66,8 @@ struct active_rows_operator {
 /// the shared one of the restricted problem (rows off A dropped). Only W_ii for i ∈ A must
 /// be positive. The guarantees of pgs_lcp apply to W_AA.
 ///
-/// Failure reporting as pgs_lcp (`bad_input` for bad tunables or non-finite W or q anywhere;
+/// Failure reporting as pgs_lcp (`bad_input` for bad tunables — ω ∉ (0, 2), tolerance ∉ [0, 1),
+/// max_iterations < 0 — or non-finite W or q anywhere; `roundoff_limited` as there;
 /// `not_applicable` for a non-square W, a mask of the wrong size, or W_ii ≤ 0 on an active
 /// index unless q_A ≥ 0, which returns z = 0 at once; `iteration_limit` otherwise when not
 /// solved). A row-major sparse matrix (or a sparse
@@ -79,7 +80,7 @@ struct sparse_pgs_lcp {
   static constexpr int max_size = dynamic;
   /// Relaxation factor ω ∈ (0, 2): 1 is Gauss–Seidel, above 1 over-relaxation.
   double omega = 1.0;
-  /// Scaled natural-map residual (lcp_residual) accepted as solved.
+  /// Tolerance of the shared acceptance rule (lcp_residual_value::within), in [0, 1).
   double tolerance = 1e-10;
   /// Cap on the number of sweeps.
   int max_iterations = 10000;
@@ -139,15 +140,15 @@ struct sparse_pgs_lcp {
     }
     const auto shared_residual = [&](const auto& zz) {
       if constexpr (masked) {
-        return lcp_residual(detail::active_rows_operator<Mask>{W, active}, q_active, zz).scaled;
+        return lcp_residual(detail::active_rows_operator<Mask>{W, active}, q_active, zz);
       } else {
-        return lcp_residual(W, q, zz).scaled;
+        return lcp_residual(W, q, zz);
       }
     };
     const auto fail = [&](lcp_status s) {
       z.derived().setZero(n);
       rep.status = s;
-      rep.residual = shared_residual(z);
+      rep.set_residual(shared_residual(z));
       return rep;
     };
     if (W.rows() != n || W.cols() != n) {
@@ -170,7 +171,7 @@ struct sparse_pgs_lcp {
       if (active(i) && q.coeff(i) < 0.0) trivial = false;
     if (trivial) {
       z.derived().setZero(n);
-      rep.residual = shared_residual(z);
+      rep.set_residual(shared_residual(z));
       return rep;
     }
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -198,12 +199,13 @@ struct sparse_pgs_lcp {
     };
     detail::psor_sweeps(p, z, w, inv_diag, active, qmax, axpy, refresh,
                         shared_residual, rep.iterations);
-    rep.residual = shared_residual(z);
-    if (!std::isfinite(rep.residual)) {  // diverged until W z + q overflows: give back z = 0
-      z.derived().setZero(n);
-      rep.residual = shared_residual(z);
+    lcp_residual_value r = shared_residual(z);
+    if (!(r.absolute < Eigen::NumTraits<double>::infinity())) {
+      z.derived().setZero(n);  // diverged until W z + q overflows: give back z = 0
+      r = shared_residual(z);
     }
-    rep.status = rep.residual <= tolerance ? lcp_status::solved : lcp_status::iteration_limit;
+    rep.set_residual(r);
+    rep.status = lcp_classify(r, tolerance, lcp_status::iteration_limit);
     return rep;
   }
 };
