@@ -9,6 +9,7 @@
 #include <nsts/core/status.hpp>
 #include <nsts/core/types.hpp>
 
+#include <nsts/model/check_model.hpp>
 #include <nsts/model/concepts.hpp>
 #include <nsts/model/constraints/linear_constraints.hpp>
 #include <nsts/model/constraints/user_constraints.hpp>

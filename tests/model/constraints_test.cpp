@@ -22,7 +22,7 @@ using nsts_test::test_matrix;
 using nsts_test::test_vector;
 using nsts_test::throws_with;
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using nsts_test::nan;
 
 template <class Tag>
 class Constraints : public ::testing::Test {};
@@ -169,6 +169,39 @@ TYPED_TEST(Constraints, UserRejectsBadCount) {
       throws_with([&] { D d(-1, disc_gap<N>{&calls}, disc_jacobian<N>{}); }, {"contacts = -1"}));
   EXPECT_NO_THROW(D(7, disc_gap<N>{&calls}, disc_jacobian<N>{}));
   EXPECT_EQ(calls, 0);
+}
+
+// Run-time sizes: a gap or Jacobian callable returning the wrong size is caught where it
+// returns, naming the callable and both sizes (before, gap() and jacobian() returned it and the
+// stepper read past its end, or Eigen asserted in a Debug build).
+TEST(UserConstraintsSizes, RejectsWrongSizesReturnedByTheCallables) {
+  using Vec = Eigen::VectorXd;
+  using Mat = Eigen::MatrixXd;
+  const Vec q = Vec::Zero(3);
+  // Two contacts declared; the gap returns one value.
+  const auto short_gap = nsts::make_user_constraints<nsts::dynamic, nsts::dynamic>(
+      2, [](const Vec&) -> Vec { return Vec::Zero(1); },
+      [](const Vec& x) -> Mat { return Mat::Zero(x.size(), 2); });
+  EXPECT_TRUE(throws_with([&] { (void)short_gap.gap(q); }, {"g(q) (size) has size 1, expected 2"}));
+  EXPECT_NO_THROW((void)short_gap.jacobian(q));
+  // The Jacobian with a row too few (2 × 2 for 3 dofs), then a column too many.
+  const auto bad_rows = nsts::make_user_constraints<nsts::dynamic, nsts::dynamic>(
+      2, [](const Vec&) -> Vec { return Vec::Zero(2); },
+      [](const Vec&) -> Mat { return Mat::Zero(2, 2); });
+  EXPECT_NO_THROW((void)bad_rows.gap(q));
+  EXPECT_TRUE(
+      throws_with([&] { (void)bad_rows.jacobian(q); }, {"G(q) (rows) has size 2, expected 3"}));
+  const auto bad_cols = nsts::make_user_constraints<nsts::dynamic, nsts::dynamic>(
+      2, [](const Vec&) -> Vec { return Vec::Zero(2); },
+      [](const Vec&) -> Mat { return Mat::Zero(3, 3); });
+  EXPECT_TRUE(throws_with([&] { (void)bad_cols.jacobian(q); },
+                          {"G(q) (columns) has size 3, expected 2"}));
+  // Fixed contacts, run-time dofs: the rows are still checked.
+  const auto fixed_m = nsts::make_user_constraints<nsts::dynamic, 1>(
+      1, [](const Vec& x) -> vector<1> { return vector<1>(x(0)); },
+      [](const Vec&) -> matrix<nsts::dynamic, 1> { return Vec::Zero(4); });
+  EXPECT_TRUE(
+      throws_with([&] { (void)fixed_m.jacobian(q); }, {"G(q) (rows) has size 4, expected 3"}));
 }
 
 }  // namespace

@@ -25,17 +25,13 @@ using nsts_test::test_matrix;
 using nsts_test::test_vector;
 using nsts_test::throws_with;
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using nsts_test::nan;
+using nsts_test::rel_diff;
 
 template <class Tag>
 class Forces : public ::testing::Test {};
 TYPED_TEST_SUITE(Forces, nsts_test::sizes, nsts_test::size_names);
 
-// Max-norm of A − B relative to max(1, ‖B‖).
-template <class A, class B>
-double rel_diff(const A& a, const B& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
-}
 
 // Central-difference Jacobian of f(t, q, v) with respect to q (wrt_q) or v: a second method,
 // independent of user_force's forward differences.
@@ -377,6 +373,40 @@ TYPED_TEST(Forces, UserForceJacobianEvaluationsCountTheCallsMade) {
     EXPECT_EQ(calls, n + 1);
     EXPECT_EQ(f.jacobian_v(0.0, q, v), nonlinear_dv<N>{}(0.0, q, v));
   }
+}
+
+// Run-time sizes: a force or Jacobian callable returning the wrong size is caught where it
+// returns, naming it and both sizes (before, it was returned as is).
+TEST(UserForceSizes, RejectsWrongSizesReturnedByTheCallables) {
+  using Vec = Eigen::VectorXd;
+  using Mat = Eigen::MatrixXd;
+  const Vec q = Vec::Zero(3), v = Vec::Zero(3);
+  const auto short_force = [](double, const Vec&, const Vec&) -> Vec { return Vec::Zero(2); };
+  const auto good_force = [](double, const Vec& x, const Vec&) -> Vec { return -x; };
+  const auto square = [](double, const Vec& x, const Vec&) -> Mat {
+    return Mat::Zero(x.size(), x.size());
+  };
+  const auto wide = [](double, const Vec& x, const Vec&) -> Mat {
+    return Mat::Zero(x.size(), x.size() + 1);
+  };
+  const auto tall = [](double, const Vec& x, const Vec&) -> Mat {
+    return Mat::Zero(x.size() + 1, x.size());
+  };
+  const auto f1 = nsts::make_user_force<nsts::dynamic>(short_force);
+  EXPECT_TRUE(throws_with([&] { (void)f1(0.0, q, v); },
+                          {"force(t, q, v) (size) has size 2, expected 3"}));
+  // The library's own differences evaluate the force through the same check.
+  EXPECT_TRUE(throws_with([&] { (void)f1.jacobian_q(0.0, q, v); },
+                          {"force(t, q, v) (size) has size 2, expected 3"}));
+  const auto f2 = nsts::make_user_force<nsts::dynamic>(good_force, tall, square);
+  EXPECT_NO_THROW((void)f2(0.0, q, v));
+  EXPECT_TRUE(throws_with([&] { (void)f2.jacobian_q(0.0, q, v); },
+                          {"dforce/dq (rows) has size 4, expected 3"}));
+  EXPECT_NO_THROW((void)f2.jacobian_v(0.0, q, v));
+  const auto f3 = nsts::make_user_force<nsts::dynamic>(good_force, square, wide);
+  EXPECT_NO_THROW((void)f3.jacobian_q(0.0, q, v));
+  EXPECT_TRUE(throws_with([&] { (void)f3.jacobian_v(0.0, q, v); },
+                          {"dforce/dv (columns) has size 4, expected 3"}));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 namespace {
 
+using nsts_test::nan;
 using nsts_test::throws_with;
 
 TEST(NewtonImpactLaw, StoresCoefficients) {
@@ -41,7 +42,6 @@ TEST(NewtonImpactLaw, RejectsOutOfRangeNamingTheContact) {
                           {"rho[0] = -0.25: must lie in [0, 1]"}));
   EXPECT_TRUE(throws_with([] { nsts::newton_impact_law<2> l(Eigen::Vector2d(1.0, 1.0 + 1e-15)); },
                           {"rho[1] = 1.0"}));
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(throws_with([&] { nsts::newton_impact_law<2> l(Eigen::Vector2d(0.5, nan)); },
                           {"rho[1] = ", "nan", "[0, 1]"}));
   EXPECT_TRUE(throws_with([] { nsts::newton_impact_law<nsts::dynamic> l(3, 2.0); },

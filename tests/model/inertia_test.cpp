@@ -24,14 +24,10 @@ using nsts_test::test_matrix;
 using nsts_test::test_vector;
 using nsts_test::throws_with;
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double inf = std::numeric_limits<double>::infinity();
+using nsts_test::inf;
+using nsts_test::nan;
+using nsts_test::rel_diff;
 
-// Relative max-norm distance.
-template <class A, class B>
-double rel_diff(const A& a, const B& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
-}
 
 // ---------------------------------------------------------------------------------------------
 // constant_inertia
@@ -321,7 +317,25 @@ TYPED_TEST(ConfigurationInertia, NotPositiveDefiniteThrowsNamingMq) {
   EXPECT_NO_THROW(inertia.solve(q, b));
   q(0) = 11.0;
   EXPECT_TRUE(
-      throws_with([&] { inertia.solve(q, b); }, {"M(q)", "q[0] = 11", "positive definite"}));
+      throws_with([&] { inertia.solve(q, b); }, {"M(q) at q = (11", "positive definite"}));
+}
+
+// A run-time-size M(q) callable that returns a matrix of the wrong shape is caught where it
+// returns (before any Eigen operation on it: in a Debug build Eigen would assert instead),
+// naming M(q) and both sizes. (Before this check, mass(q) returned it and solve factored it.)
+TEST(ConfigurationInertiaSizes, RejectsWrongSizeOfMq) {
+  const auto rows = nsts::make_configuration_inertia<nsts::dynamic>(
+      3, [](const Eigen::VectorXd&) -> Eigen::MatrixXd { return Eigen::MatrixXd::Identity(2, 2); });
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(3);
+  EXPECT_TRUE(throws_with([&] { (void)rows.mass(q); }, {"M(q) (rows) has size 2, expected 3"}));
+  EXPECT_TRUE(throws_with([&] { (void)rows.solve(q, Eigen::VectorXd::Ones(3)); },
+                          {"M(q) (rows) has size 2, expected 3"}));
+  const auto cols = nsts::make_configuration_inertia<nsts::dynamic>(
+      3, [](const Eigen::VectorXd&) -> Eigen::MatrixXd { return Eigen::MatrixXd::Identity(3, 4); });
+  EXPECT_TRUE(throws_with([&] { (void)cols.mass(q); }, {"M(q) (columns) has size 4, expected 3"}));
+  const auto good = nsts::make_configuration_inertia<nsts::dynamic>(
+      3, [](const Eigen::VectorXd&) -> Eigen::MatrixXd { return Eigen::MatrixXd::Identity(3, 3); });
+  EXPECT_NO_THROW((void)good.mass(q));
 }
 
 TYPED_TEST(ConfigurationInertia, RejectsBadDofs) {

@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <initializer_list>
 #include <string>
 
 #include "nsts/core/errors.hpp"
 #include "nsts/core/types.hpp"
+#include "nsts_test_support.hpp"  // nan, inf
 
 namespace nsts_test {
 
@@ -48,6 +51,12 @@ template <class F>
     return ::testing::AssertionFailure() << "threw another exception: " << e.what();
   }
   return ::testing::AssertionFailure() << "did not throw";
+}
+
+/// Max-norm of A − B relative to max(1, ‖B‖).
+template <class A, class B>
+double rel_diff(const A& a, const B& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
 }
 
 /// A deterministic n×m matrix with entries in [−1, 1] that are not "nice" numbers.

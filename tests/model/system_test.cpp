@@ -315,4 +315,54 @@ TEST(MechanicalSystem, RejectsMismatchedRunTimeDofs) {
       {"size"}));
 }
 
+// Every size known without evaluating a callable is checked at construction. Before, a
+// constant force of 2 entries on a 3-dof model was accepted and the step read past its end.
+TEST(MechanicalSystem, RejectsForceVectorOfWrongSize) {
+  using I = nsts::constant_inertia<nsts::dynamic>;
+  using C = nsts::linear_constraints<nsts::dynamic, nsts::dynamic>;
+  using L = nsts::newton_impact_law<nsts::dynamic>;
+  const I inertia(Eigen::MatrixXd::Identity(3, 3));
+  const C floor(Eigen::MatrixXd::Ones(3, 1), Eigen::VectorXd::Zero(1));
+  using CF = nsts::constant_force<nsts::dynamic>;
+  EXPECT_TRUE(throws_with(
+      [&] {
+        nsts::mechanical_system<I, CF, C, L> s(inertia, CF(Eigen::VectorXd::Ones(2)), floor,
+                                               L(1, 0.5));
+      },
+      {"force f (size) has size 2, expected 3"}));
+  EXPECT_NO_THROW(nsts::make_system(inertia, CF(Eigen::VectorXd::Ones(3)), floor, L(1, 0.5)));
+  // A linear force whose f is too short (its C and K agree with the model).
+  const Eigen::MatrixXd Z3 = Eigen::MatrixXd::Zero(3, 3);
+  EXPECT_TRUE(throws_with(
+      [&] {
+        (void)nsts::make_system(
+            inertia, nsts::make_linear_force<nsts::dynamic>(Eigen::VectorXd::Ones(2), Z3, Z3),
+            floor, L(1, 0.5));
+      },
+      {"force f (size) has size 2, expected 3"}));
+  // C and K of 2 dofs on a 3-dof model: C is named first.
+  const Eigen::MatrixXd Z2 = Eigen::MatrixXd::Zero(2, 2);
+  EXPECT_TRUE(throws_with(
+      [&] {
+        (void)nsts::make_system(
+            inertia, nsts::make_linear_force<nsts::dynamic>(Eigen::VectorXd::Ones(2), Z2, Z2),
+            floor, L(1, 0.5));
+      },
+      {"size 2, expected 3"}));
+}
+
+// A user-written policy whose run-time size contradicts its compile-time one is rejected.
+struct lying_inertia {
+  static constexpr int size = 2;
+  static constexpr bool is_constant = true;
+  using vector_type = vector<2>;
+  Eigen::Index dofs() const { return 3; }
+  matrix<2, 2> mass(const vector_type&) const { return matrix<2, 2>::Identity(); }
+  vector_type solve(const vector_type&, const vector_type& b) const { return b; }
+};
+TEST(MechanicalSystem, RejectsPolicyContradictingItsCompileTimeSize) {
+  EXPECT_TRUE(throws_with([] { (void)nsts::make_system(lying_inertia{}, no_f{}, wall(), law()); },
+                          {"inertia (dofs) has size 3, expected 2"}));
+}
+
 }  // namespace

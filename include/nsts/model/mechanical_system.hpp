@@ -18,7 +18,10 @@ namespace nsts {
 ///   configuration_inertia). @tparam Force models the Force concept (no_force, constant_force,
 ///   linear_force, user_force). @tparam Constraints models the Constraints concept
 ///   (linear_constraints, user_constraints). @tparam ImpactLaw newton_impact_law.
-/// The sizes must agree at compile time; the construction checks run-time sizes.
+/// The sizes must agree at compile time; the construction checks every run-time size known
+/// without evaluating a user callable (nsts::invalid_argument naming it and both sizes), and
+/// the policies check the sizes their callables return, for run-time sizes
+/// (model/README.md, "Checking a model").
 /// `is_lti` (constant mass, linear force, linear constraints) selects the stepper's fast path.
 template <class Inertia, class Force, class Constraints,
           class ImpactLaw = newton_impact_law<Constraints::contacts>>
@@ -51,15 +54,38 @@ class mechanical_system {
         force_(std::move(force)),
         constraints_(std::move(constraints)),
         law_(std::move(law)) {
+    // Every size that is known without evaluating a user callable (the sizes a callable
+    // returns are checked where it returns: user_constraints, user_force,
+    // configuration_inertia). First each policy against its own compile-time size (a
+    // user-written policy may report a run-time size that contradicts it)...
+    if constexpr (Inertia::size != dynamic) {
+      detail::require_size("inertia (dofs)", inertia_.dofs(), Inertia::size);
+    }
+    if constexpr (Constraints::contacts != dynamic) {
+      detail::require_size("constraints (contacts)", constraints_.count(), Constraints::contacts);
+    }
+    // ... then against each other: the impact law's coefficients, the constant Jacobian H and
+    // the linear force's f, C and K must match the contacts and the inertia's dofs.
     detail::require_size("impact law (contacts)", law_.restitution().size(),
                          constraints_.count());
-    // Sizes that are known without evaluating a callable: the constant Jacobian's rows and the
-    // linear force's matrices must match the inertia's degrees of freedom.
     if constexpr (Constraints::is_linear) {
       detail::require_size("constraint Jacobian (rows)", constraints_.jacobian().rows(), dofs());
+      detail::require_size("constraint Jacobian (columns)", constraints_.jacobian().cols(),
+                           contacts());
     }
-    if constexpr (Force::is_linear && detail::force_has_stiffness<Force>()) {
-      detail::require_size("K (rows)", force_.stiffness().rows(), dofs());
+    if constexpr (Force::is_linear) {
+      if constexpr (detail::force_load_is_constant<Force>()) {
+        // (a constant load is stored, not computed: reading it evaluates nothing)
+        detail::require_size("force f (size)", force_.load(0.0).size(), dofs());
+      }
+      if constexpr (detail::force_has_damping<Force>()) {
+        detail::require_size("C (rows)", force_.damping().rows(), dofs());
+        detail::require_size("C (columns)", force_.damping().cols(), dofs());
+      }
+      if constexpr (detail::force_has_stiffness<Force>()) {
+        detail::require_size("K (rows)", force_.stiffness().rows(), dofs());
+        detail::require_size("K (columns)", force_.stiffness().cols(), dofs());
+      }
     }
   }
 

@@ -30,6 +30,7 @@
 #include <nsts/integrators/detail/active_lcp.hpp>
 #include <nsts/integrators/detail/rk_parameters.hpp>
 #include <nsts/model/concepts.hpp>
+#include <nsts/model/inertia/mass_check.hpp>
 #include <type_traits>
 #include <utility>
 
@@ -411,6 +412,11 @@ class rk_model_ops {
       vt = (1.0 - theta) * xa.v + theta * v;
       qt = xa.q + (hbar * theta) * vt;
       mass(qt, Mq);
+      // M(q) positive definite: once per window step (the LU of J would accept an indefinite
+      // M); the RK stages meet M(q) through the inertia's solve, which checks it.
+      if constexpr (!inertia_type::is_constant) {
+        if (it == 1) require_positive_definite_mass_matrix(Mq, qt);
+      }
       force(tt, qt, vt, F, work);
       J = Mq;
       if constexpr (force_depends_on_state<force_type>()) {

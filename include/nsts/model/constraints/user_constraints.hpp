@@ -14,6 +14,11 @@ namespace nsts {
 /// @tparam GapFn `vector<M> (const vector<N>& q)`.
 /// @tparam JacFn `matrix<N,M> (const vector<N>& q)`: `G(q) = ∇g(q)`, column α the gradient of
 ///   `g^α`, so that the local velocity is `U = Gᵀ v`.
+/// With run-time sizes, gap() and jacobian() check the sizes the callables return (m, and
+/// n×m with n = q.size()): nsts::invalid_argument naming "g(q) (size)", "G(q) (rows)" or
+/// "G(q) (columns)" and both sizes, at the cost of a size comparison per call (compile-time
+/// sizes are guaranteed by the types). Whether G is the gradient of g is not checked on the
+/// hot path: nsts::check_model (model/check_model.hpp) compares it with finite differences.
 template <int N, int M, class GapFn, class JacFn>
 class user_constraints {
  public:
@@ -31,8 +36,17 @@ class user_constraints {
   }
 
   Eigen::Index count() const noexcept { return m_; }
-  gap_type gap(const vector_type& q) const { return gap_(q); }
-  jacobian_type jacobian(const vector_type& q) const { return jac_(q); }
+  gap_type gap(const vector_type& q) const {
+    gap_type g = gap_(q);
+    if constexpr (M == dynamic) detail::require_size("g(q) (size)", g.size(), m_);
+    return g;
+  }
+  jacobian_type jacobian(const vector_type& q) const {
+    jacobian_type G = jac_(q);
+    if constexpr (N == dynamic) detail::require_size("G(q) (rows)", G.rows(), q.size());
+    if constexpr (M == dynamic) detail::require_size("G(q) (columns)", G.cols(), m_);
+    return G;
+  }
 
  private:
   Eigen::Index m_;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <type_traits>
 #include <utility>
+#include <nsts/core/errors.hpp>
 #include <nsts/core/types.hpp>
 
 namespace nsts {
@@ -21,6 +22,10 @@ struct no_jacobian {};
 ///   arguments, or `no_jacobian` (the default): forward differences with step
 ///   `√ε·max(1, |x_j|)`, costing one force evaluation per column (counted by the stepper via
 ///   `jacobian_evaluations()`).
+/// With a run-time size N, the force and the Jacobians check the sizes the callables return
+/// (n and n×n, n = q.size()): nsts::invalid_argument naming "force(t, q, v) (size)",
+/// "dforce/dq (rows)", … and both sizes, a size comparison per call. Whether the Jacobians
+/// are the derivatives of the force is checked by nsts::check_model (model/check_model.hpp).
 template <int N, class Fn, class Dq = no_jacobian, class Dv = no_jacobian>
 class user_force {
  public:
@@ -30,25 +35,34 @@ class user_force {
       !std::is_same_v<Dq, no_jacobian> && !std::is_same_v<Dv, no_jacobian>;
   using vector_type = vector<N>;
   using matrix_type = matrix<N, N>;
+  /// Whether ∂force/∂q, ∂force/∂v are user callables (false: forward differences).
+  static constexpr bool provides_jacobian_q = !std::is_same_v<Dq, no_jacobian>;
+  static constexpr bool provides_jacobian_v = !std::is_same_v<Dv, no_jacobian>;
 
   explicit user_force(Fn fn, Dq dq = {}, Dv dv = {})
       : fn_(std::move(fn)), dq_(std::move(dq)), dv_(std::move(dv)) {}
 
   vector_type operator()(double t, const vector_type& q, const vector_type& v) const {
-    return fn_(t, q, v);
+    vector_type f = fn_(t, q, v);
+    if constexpr (N == dynamic) detail::require_size("force(t, q, v) (size)", f.size(), q.size());
+    return f;
   }
   matrix_type jacobian_q(double t, const vector_type& q, const vector_type& v) const {
     if constexpr (std::is_same_v<Dq, no_jacobian>) {
       return differentiate(t, q, v, true);
     } else {
-      return dq_(t, q, v);
+      matrix_type J = dq_(t, q, v);
+      require_square("dforce/dq (rows)", "dforce/dq (columns)", J, q.size());
+      return J;
     }
   }
   matrix_type jacobian_v(double t, const vector_type& q, const vector_type& v) const {
     if constexpr (std::is_same_v<Dv, no_jacobian>) {
       return differentiate(t, q, v, false);
     } else {
-      return dv_(t, q, v);
+      matrix_type J = dv_(t, q, v);
+      require_square("dforce/dv (rows)", "dforce/dv (columns)", J, q.size());
+      return J;
     }
   }
   /// Force evaluations one call of jacobian_q plus one of jacobian_v costs.
@@ -58,10 +72,20 @@ class user_force {
   }
 
  private:
+  static void require_square(const char* rows, const char* cols, const matrix_type& J,
+                             Eigen::Index n) {
+    if constexpr (N == dynamic) {  // (a fixed N is guaranteed by the type)
+      detail::require_size(rows, J.rows(), n);
+      detail::require_size(cols, J.cols(), n);
+    } else {
+      static_cast<void>(rows), static_cast<void>(cols), static_cast<void>(J), static_cast<void>(n);
+    }
+  }
+
   matrix_type differentiate(double t, const vector_type& q, const vector_type& v,
                             bool wrt_q) const {
     const Eigen::Index n = q.size();
-    const vector_type f0 = fn_(t, q, v);
+    const vector_type f0 = (*this)(t, q, v);  // (size-checked)
     matrix_type J(n, n);
     vector_type x = wrt_q ? q : v;
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -69,7 +93,7 @@ class user_force {
       const double step = std::sqrt(Eigen::NumTraits<double>::epsilon()) *
                           std::max(1.0, std::abs(xj));
       x(j) = xj + step;
-      J.col(j) = ((wrt_q ? fn_(t, x, v) : fn_(t, q, x)) - f0) / step;
+      J.col(j) = ((wrt_q ? (*this)(t, x, v) : (*this)(t, q, x)) - f0) / step;
       x(j) = xj;
     }
     return J;

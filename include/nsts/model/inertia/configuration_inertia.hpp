@@ -7,12 +7,16 @@
 #include <Eigen/Cholesky>
 #include <nsts/core/errors.hpp>
 #include <nsts/core/types.hpp>
+#include <nsts/model/inertia/mass_check.hpp>
 
 namespace nsts {
 
 /// Configuration-dependent mass `M(q)` (models the Inertia concept), evaluated by a user
 /// callable `matrix<N,N> mass_fn(const vector<N>& q)`; each solve factorizes `M(q)` by Cholesky.
-/// A mass that is not positive definite at some `q` throws nsts::invalid_argument ("M(q)").
+/// A mass that is not positive definite at some `q` throws nsts::invalid_argument naming "M(q)"
+/// and q from solve (and from every stepper that factors M(q) itself, see
+/// integrators/README.md). With a run-time size N, `mass(q)` checks that the callable returned
+/// an n×n matrix ("M(q) (rows)", "M(q) (columns)"): a size comparison per call.
 /// @tparam N number of degrees of freedom. @tparam MassFn the callable's type.
 template <int N, class MassFn>
 class configuration_inertia {
@@ -29,12 +33,18 @@ class configuration_inertia {
   }
 
   Eigen::Index dofs() const noexcept { return n_; }
-  matrix_type mass(const vector_type& q) const { return fn_(q); }
+  matrix_type mass(const vector_type& q) const {
+    matrix_type Mq = fn_(q);
+    if constexpr (N == dynamic) {  // (a fixed N is guaranteed by the type)
+      detail::require_size("M(q) (rows)", Mq.rows(), n_);
+      detail::require_size("M(q) (columns)", Mq.cols(), n_);
+    }
+    return Mq;
+  }
   template <class B>
   auto solve(const vector_type& q, const Eigen::MatrixBase<B>& b) const {
     const Eigen::LLT<matrix_type> llt(mass(q));
-    detail::require(llt.info() == Eigen::Success, "M(q) at q[0]", q(0),
-                    "mass matrix must be positive definite");
+    detail::require_positive_definite_mass(llt, q);
     return typename B::PlainObject(llt.solve(b));
   }
 
