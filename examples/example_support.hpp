@@ -2,17 +2,28 @@
 // Shared command line and run loop of the 1-DOF academic examples (bouncing_ball,
 // linear_oscillator). Not part of the library: the examples' own helper.
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <new>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nsts/norms/streaming_errors.hpp>
 #include <nsts/nsts.hpp>
 #if defined(NSTS_HAS_SUNDIALS)
 #include <nsts/sundials/event_driven.hpp>
@@ -192,7 +203,9 @@ inline void add_run_options(CLI::App& app, run_options& o) {
       ->check(positive())
       ->capture_default_str();
   app.add_option("--T", o.T, "final time, > 0")->check(positive())->capture_default_str();
-  app.add_option("--csv", o.csv, "write the trajectory to FILE (header t,q,v; %.17g)");
+  app.add_option("--csv", o.csv,
+                 "write the trajectory to FILE (header t,q,v; %.17g), through a temporary file "
+                 "renamed over FILE at the end (a failed write leaves FILE as it was)");
 }
 
 /// Parses the command line; returns -1 to go on, or the exit status (0 after --help, 2 on a bad
@@ -234,9 +247,194 @@ void with_rk_stepper(const Model& model, const run_options& o, F&& f) {
   }
 }
 
+/// The most points at which the error measurement may sample the exact solution (spacing
+/// min(h, 1e-3)/8 over [0, T]): beyond, the run is refused up front (exit 2) rather than
+/// measured for hours (about 0.1 µs a sample: 10⁸ samples, 10⁷ steps at h = 1e-4, take 10 s).
+inline constexpr double max_measured_samples = 1e10;
+
+/// The exact solution's sampling step of the error measurement.
+inline double sample_spacing(const run_options& o) { return std::min(o.h, 1e-3) / 8; }
+
+/// A --csv file that cannot be opened (exit 2, as a bad flag value).
+struct csv_open_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The --csv output, written only by a run that has passed every check. A regular file (or a
+/// new one) is written through a temporary file next to it, renamed over it by commit(): a run
+/// that fails before (a bad value found late, a write error) leaves the file as it was, and no
+/// partial file. Anything else (a device such as /dev/full, a pipe) is written directly.
+class csv_output {
+ public:
+  csv_output() = default;
+  csv_output(const csv_output&) = delete;
+  csv_output& operator=(const csv_output&) = delete;
+  ~csv_output() { discard(); }
+
+  /// Opens `path`; returns an empty string, or why it cannot be written.
+  std::string open(const std::string& path) {
+    path_ = path;
+    struct stat st {};
+    std::string target = path;
+    mode_t mode = 0;
+    if (::stat(path.c_str(), &st) == 0) {
+      if (!S_ISREG(st.st_mode)) {
+        os_.open(path, std::ios::out | std::ios::trunc);
+        return os_ ? std::string() : "cannot open for writing" + errno_text();
+      }
+      if (char* real = ::realpath(path.c_str(), nullptr)) {  // keep a symbolic link a link
+        target = real;
+        std::free(real);
+      }
+      mode = st.st_mode & 07777;
+    } else {
+      const mode_t mask = ::umask(0);
+      ::umask(mask);
+      mode = static_cast<mode_t>(0666 & ~mask);
+    }
+    const std::size_t slash = target.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "." : target.substr(0, slash + 1);
+    const std::string base = slash == std::string::npos ? target : target.substr(slash + 1);
+    std::string name = dir + (slash == std::string::npos ? "/." : ".") + base + ".XXXXXX";
+    std::vector<char> buffer(name.begin(), name.end());
+    buffer.push_back('\0');
+    const int fd = ::mkstemp(buffer.data());
+    if (fd < 0) return "cannot open for writing" + errno_text();
+    temp_ = buffer.data();
+    final_ = target;
+    const bool moded = ::fchmod(fd, mode) == 0;
+    ::close(fd);
+    os_.open(temp_, std::ios::out | std::ios::trunc);
+    if (!moded || !os_) {
+      const std::string why = "cannot open for writing" + errno_text();
+      discard();
+      return why;
+    }
+    return std::string();
+  }
+
+  bool is_open() const { return os_.is_open(); }
+  std::ostream& stream() { return os_; }
+  /// False once a write has failed (later rows are not written).
+  bool good() const { return !os_.fail(); }
+
+  /// Flushes and closes the file and renames the temporary file over `path`; returns an empty
+  /// string, or the error (the temporary file is then removed, `path` left as it was).
+  std::string commit() {
+    errno = 0;
+    os_.flush();
+    os_.close();
+    if (os_.fail()) {
+      const std::string why =
+          "write failed" + errno_text() + (temp_.empty() ? "" : ": the file is left as it was");
+      discard();
+      return why;
+    }
+    if (!temp_.empty()) {
+      if (std::rename(temp_.c_str(), final_.c_str()) != 0) {
+        const std::string why = "cannot replace " + path_ + errno_text();
+        discard();
+        return why;
+      }
+      temp_.clear();
+    }
+    return std::string();
+  }
+
+ private:
+  static std::string errno_text() {
+    return errno != 0 ? std::string(" (") + std::strerror(errno) + ")" : std::string();
+  }
+  void discard() {
+    if (os_.is_open()) os_.close();
+    if (!temp_.empty()) {
+      std::remove(temp_.c_str());
+      temp_.clear();
+    }
+  }
+
+  std::string path_, temp_, final_;
+  std::ofstream os_;
+};
+
+/// The observer of a run: keeps the observed states in a block of fixed size and, when it is
+/// full, measures them against the exact solution (streaming, in memory independent of the
+/// number of steps), writes them to the CSV and keeps the adaptive runs' extremes. The time
+/// spent measuring is kept apart so that the run's wall time is the integration's (with the
+/// recording of the states and the CSV writing, as when the trajectory was kept in memory).
+template <class Exact>
+class run_recorder {
+ public:
+  run_recorder(const Exact& exact, double spacing, csv_output* csv)
+      : errors_(exact, spacing), csv_(csv) {
+    block_.reserve(block_size);
+    if (csv_ != nullptr && csv_->is_open()) writer_.emplace(csv_->stream());
+  }
+
+  void operator()(const nsts::state<1>& x) {
+    block_.push_back({x.t, x.q(0), x.v(0)});
+    if (block_.size() == block_size) flush();
+  }
+
+  /// Processes the states kept (call once more after the run).
+  void flush() {
+    if (writer_ && csv_->good()) {
+      nsts::state<1> s;
+      for (const observation& b : block_) {
+        s.t = b.t;
+        s.q(0) = b.q;
+        s.v(0) = b.v;
+        (*writer_)(s);
+        if (!csv_->good()) break;  // a failed write: the rest is not written (reported later)
+      }
+    }
+    const auto start = std::chrono::steady_clock::now();
+    for (const observation& b : block_) {
+      errors_.add(b.t, b.q, b.v);
+      if (have_last_) {
+        const double hk = b.t - last_t_;
+        h_lo_ = std::min(h_lo_, hk);
+        h_hi_ = std::max(h_hi_, hk);
+      }
+      min_q_ = std::min(min_q_, b.q);
+      last_t_ = b.t;
+      have_last_ = true;
+    }
+    block_.clear();
+    measuring_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  nsts::streaming_solution_errors<Exact>& errors() { return errors_; }
+  double measuring_seconds() const { return measuring_; }
+  /// Smallest and largest step between observations, most negative q (NaN before 2 states).
+  double h_min() const { return errors_.size() >= 2 ? h_lo_ : nan; }
+  double h_max() const { return errors_.size() >= 2 ? h_hi_ : nan; }
+  double min_q() const { return errors_.size() >= 1 ? min_q_ : nan; }
+
+ private:
+  struct observation {
+    double t, q, v;
+  };
+  static constexpr std::size_t block_size = 4096;
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+  nsts::streaming_solution_errors<Exact> errors_;
+  csv_output* csv_;
+  std::optional<nsts::csv_writer> writer_;
+  std::vector<observation> block_;
+  double measuring_ = 0.0;
+  double last_t_ = 0.0;
+  bool have_last_ = false;
+  double h_lo_ = std::numeric_limits<double>::infinity();
+  double h_hi_ = -std::numeric_limits<double>::infinity();
+  double min_q_ = std::numeric_limits<double>::infinity();
+};
+
 /// Integrates the scene with the chosen integrator, writes the CSV if asked, and prints one
 /// summary line of key=value pairs: work, wall time, and the errors against the exact solution
-/// (L1 and uniform norms of q and v on the grid, Hausdorff distance of q's graphs). The
+/// (L1 and uniform norms of q and v on the grid, Hausdorff distance of q's graphs), measured
+/// while the run goes (memory independent of the number of steps; the values of
+/// nsts::measure_errors, see nsts/norms/streaming_errors.hpp). The
 /// RK–Moreau integrators add `tableau=`, `C=` after the integrator and their counters
 /// (rk_steps, rejected_steps, event_location_steps, critical_windows) at the end. The adaptive
 /// integrators (integrate_adaptive from h0 = --h) add `atol=`, `rtol=`, `guard=`, `p=` after the
@@ -244,38 +442,59 @@ void with_rk_stepper(const Model& model, const run_options& o, F&& f) {
 /// negative gap on the grid (`min_q`) at the end. The event-driven integrator
 /// (integrate_event_driven, output grid of spacing --h) adds `atol=`, `rtol=`, `heuristic=`
 /// after the integrator and `events`, `impacts`, `rejected_steps` (CVODE's error-test
-/// failures) at the end; `steps` are CVODE's steps. Exit status 0 on success, 1 when the
-/// integration reported a numerical failure (step_too_small included) — for event-driven also
+/// failures) at the end; `steps` are CVODE's steps.
+///
+/// Every check comes first (the stepper's parameters, the step count, the measurement's
+/// size): a bad value throws nsts::invalid_argument (exit 2, see guarded) before the CSV is
+/// opened. Exit status 0 on success; 1 when the integration reported a numerical failure
+/// (step_too_small included; the CSV then holds the states up to it) — for event-driven also
 /// when the accumulation guard stopped it (status=event_accumulation, with the time reached on
-/// stderr and the errors measured up to that time).
+/// stderr and the errors measured up to that time) — or when writing the CSV or the summary
+/// failed (a message names the file; the CSV is then not written); 2 when the CSV cannot be
+/// opened.
 template <class Model, class Exact>
-int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_options& o) {
+int run(const char* program, const Model& model, nsts::state<1> x, const Exact& exact,
+        const run_options& o) {
   nsts::moreau_jean_parameters p;
   p.theta = o.theta;
   p.gamma = o.gamma;
-  nsts::trajectory<1> traj;
-  std::ofstream csv_file;
-  if (!o.csv.empty()) {
-    csv_file.open(o.csv);
-    if (!csv_file) {
-      std::cerr << "--csv = " << o.csv << ": cannot open for writing\n";
-      return 2;
-    }
-  }
-  const auto start = std::chrono::steady_clock::now();
+  const double spacing = sample_spacing(o);
+  const auto start_clock = [] { return std::chrono::steady_clock::now(); };
   nsts::integrate_result res;
   long events = 0, impacts = 0;  // event-driven only
-  const auto integrate = [&](auto& stepper) {
-    if (csv_file.is_open()) {
-      nsts::csv_writer writer(csv_file);
-      res = nsts::integrate_const(stepper, x, o.T, o.h, nsts::observe_all(traj, writer));
-    } else {
-      res = nsts::integrate_const(stepper, x, o.T, o.h, traj);
+  csv_output csv;
+  std::optional<run_recorder<Exact>> recorder;
+  double wall = 0.0;
+  // Called with each stepper once it is built and the loop's own arguments are checked:
+  // checks the measurement's size, opens the CSV, runs `loop(recorder)` and times it.
+  const auto go = [&](auto&& loop) {
+    const double samples = (o.T - x.t) / spacing;
+    if (!(samples <= max_measured_samples)) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "the error measurement samples the exact solution every min(h, 1e-3)/8 = "
+                    "%.6g up to T: %.3g points, more than its limit of %.3g (choose a shorter T)",
+                    spacing, samples, max_measured_samples);
+      nsts::detail::require(false, "T", o.T, buf);
     }
+    if (!o.csv.empty()) {
+      const std::string why = csv.open(o.csv);
+      if (!why.empty()) throw csv_open_error("--csv = " + o.csv + ": " + why);
+    }
+    recorder.emplace(exact, spacing, &csv);
+    const auto start = start_clock();
+    res = loop(*recorder);
+    recorder->flush();
+    wall = std::chrono::duration<double>(start_clock() - start).count() -
+           recorder->measuring_seconds();
+  };
+  const auto constant = [&](auto& stepper) {
+    (void)nsts::constant_step_count(x.t, o.T, o.h);
+    go([&](auto& observer) { return nsts::integrate_const(stepper, x, o.T, o.h, observer); });
   };
   if (o.integrator == "moreau") {
     nsts::moreau_jean<Model> stepper(model, p);
-    integrate(stepper);
+    constant(stepper);
   } else if (is_adaptive(o)) {
     nsts::adaptive_moreau_parameters ap;
     ap.moreau = p;
@@ -284,12 +503,7 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
     ap.guard = o.integrator == "adaptive-moreau";
     ap.p1_without_events = o.p == 1;
     nsts::adaptive_moreau<Model> stepper(model, ap);
-    if (csv_file.is_open()) {
-      nsts::csv_writer writer(csv_file);
-      res = nsts::integrate_adaptive(stepper, x, o.T, o.h, nsts::observe_all(traj, writer));
-    } else {
-      res = nsts::integrate_adaptive(stepper, x, o.T, o.h, traj);
-    }
+    go([&](auto& observer) { return nsts::integrate_adaptive(stepper, x, o.T, o.h, observer); });
   } else if (is_event_driven(o)) {
 #if defined(NSTS_HAS_SUNDIALS)
     nsts::event_driven_parameters ep;
@@ -297,30 +511,46 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
     ep.rtol = o.rtol;
     ep.rest_heuristic = o.rest_heuristic;
     nsts::event_driven<Model> stepper(model, ep);
-    if (csv_file.is_open()) {
-      nsts::csv_writer writer(csv_file);
-      res = nsts::integrate_event_driven(stepper, x, o.T, o.h, nsts::observe_all(traj, writer));
-    } else {
-      res = nsts::integrate_event_driven(stepper, x, o.T, o.h, traj);
-    }
+    (void)nsts::constant_step_count(x.t, o.T, o.h, "h_out");
+    go([&](auto& observer) {
+      return nsts::integrate_event_driven(stepper, x, o.T, o.h, observer);
+    });
     events = stepper.events();
     impacts = static_cast<long>(stepper.impact_times().size());
 #endif
   } else if (o.integrator == "moreau-projected") {
     nsts::moreau_jean_projected<Model> stepper(model, p);
-    integrate(stepper);
+    constant(stepper);
   } else {
-    with_rk_stepper(model, o, integrate);
+    with_rk_stepper(model, o, [&](auto& stepper) {
+      // A window longer than the step is capped at the step (rk_moreau_parameters::C): say so.
+      constexpr int order = std::decay_t<decltype(stepper)>::tableau_type::order;
+      const double window = o.C * std::pow(o.h, order + 1);
+      if (!(window <= o.h)) {
+        std::fprintf(stderr,
+                     "%s: note: --C = %.6g: the critical window C h^%d = %.6g exceeds the step "
+                     "h = %.6g and is capped at the step's remainder: every event is crossed "
+                     "by one Moreau step over it (order 1 there; C <= h^-%d keeps order %d)\n",
+                     program, o.C, order + 1, window, o.h, order, order);
+      }
+      constant(stepper);
+    });
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // A run that failed on its first step has no grid to measure: its errors print as nan.
   const double nan = std::numeric_limits<double>::quiet_NaN();
   nsts::solution_errors e{nan, nan, nan, nan, nan};
-  if (traj.size() >= 2) {
-    e = nsts::measure_errors(traj.times(), traj.q(), traj.v(), exact, std::min(o.h, 1e-3) / 8);
+  if (recorder->errors().size() >= 2) {
+    e = recorder->errors().finish();
+    if (!recorder->errors().hausdorff_exact()) {
+      std::fprintf(stderr,
+                   "%s: note: err_q_hausdorff is an upper bound: the distance is wider in time "
+                   "than the points the measurement holds (it is at least %.6e)\n",
+                   program, recorder->errors().hausdorff_lower_bound());
+    }
   }
+  std::string csv_error;
+  if (csv.is_open()) csv_error = csv.commit();
   std::string rk_head, rk_tail;
   if (is_rk(o)) {
     char buf[256];
@@ -337,17 +567,9 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
     std::snprintf(buf, sizeof buf, " atol=%.17g rtol=%.17g guard=%d p=%d", o.atol, o.rtol,
                   o.integrator == "adaptive-moreau" ? 1 : 0, o.p);
     rk_head = buf;
-    const auto& t = traj.times();
-    double h_lo = nan, h_hi = nan;
-    for (std::size_t k = 1; k < t.size(); ++k) {
-      const double hk = t[k] - t[k - 1];
-      h_lo = k == 1 ? hk : std::min(h_lo, hk);
-      h_hi = k == 1 ? hk : std::max(h_hi, hk);
-    }
-    const auto q = traj.q();
-    const double min_q = q.empty() ? nan : *std::min_element(q.begin(), q.end());
     std::snprintf(buf, sizeof buf, " rejected_steps=%ld h_min_used=%.6g h_max_used=%.6g min_q=%.6e",
-                  res.work.rejected_steps, h_lo, h_hi, min_q);
+                  res.work.rejected_steps, recorder->h_min(), recorder->h_max(),
+                  recorder->min_q());
     rk_tail = buf;
   }
   if (is_event_driven(o)) {
@@ -367,15 +589,26 @@ int run(const Model& model, nsts::state<1> x, const Exact& exact, const run_opti
       nsts::to_string(res.status), res.steps, res.work.force_evaluations, res.work.lcp_solves,
       res.work.newton_iterations, wall, e.q_L1, e.q_uniform, e.v_L1, e.v_uniform, e.q_hausdorff,
       rk_tail.c_str());
+  int status = 0;
   if (!res.ok()) {
     std::fprintf(stderr, "integration stopped at t = %.17g: %s\n", res.t,
                  nsts::to_string(res.status));
-    return 1;
+    status = 1;
   }
-  return 0;
+  if (!csv_error.empty()) {
+    std::fprintf(stderr, "%s: --csv = %s: %s\n", program, o.csv.c_str(), csv_error.c_str());
+    status = 1;
+  }
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "%s: writing the summary to standard output failed\n", program);
+    status = 1;
+  }
+  return status;
 }
 
-/// Runs `body`, turning a nsts::invalid_argument (a parameter the scene rejects) into exit 2.
+/// Runs `body`: a nsts::invalid_argument (a parameter the scene, a stepper or the run rejects)
+/// or a CSV that cannot be opened gives exit 2, any other exception (out of memory, say) exit
+/// 1, each with a message on stderr naming the program — never an abort.
 template <class Body>
 int guarded(const char* program, Body&& body) {
   try {
@@ -383,6 +616,18 @@ int guarded(const char* program, Body&& body) {
   } catch (const nsts::invalid_argument& e) {
     std::cerr << program << ": invalid parameter: " << e.what() << "\n";
     return 2;
+  } catch (const csv_open_error& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << program << ": out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << program << ": error: unknown exception\n";
+    return 1;
   }
 }
 

@@ -10,6 +10,28 @@ function(nsts_example_test name exe expected_status expected_regex)
   set_tests_properties(example.${name} PROPERTIES LABELS example)
 endfunction()
 
+# nsts_example_check(<name> <exe> <status> <regex> [CSV_BEFORE <line>] [VMEM_KB <n>]
+#                    [STDOUT_FILE <file>] [LABEL <label>] ARGS <args...>): nsts_example_test with
+# the options of check_run.cmake (a CSV that exists before the run, a virtual memory cap, the
+# standard output sent to a file) and another label (default example).
+function(nsts_example_check name exe expected_status expected_regex)
+  cmake_parse_arguments(ARG "" "CSV_BEFORE;VMEM_KB;STDOUT_FILE;LABEL" "ARGS" ${ARGN})
+  set(extra "")
+  foreach(option CSV_BEFORE VMEM_KB STDOUT_FILE)
+    if(DEFINED ARG_${option})
+      list(APPEND extra "-D${option}=${ARG_${option}}")
+    endif()
+  endforeach()
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL example)
+  endif()
+  add_test(NAME example.${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${exe}> -DSTATUS=${expected_status}
+                   "-DREGEX=${expected_regex}" "-DARGS=${ARG_ARGS}" ${extra}
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${_check})
+  set_tests_properties(example.${name} PROPERTIES LABELS ${ARG_LABEL})
+endfunction()
+
 nsts_example_test(ball_runs bouncing_ball 0 "status=success steps=5120 .*err_q_L1="
                   --h 0.0009765625)
 nsts_example_test(ball_projected bouncing_ball 0 "integrator=moreau-projected .*status=success"
@@ -38,6 +60,11 @@ file(WRITE ${_lcp_dir}/infeasible.lcp "1\n-1\n-1\n")               # M = [-1], q
 file(WRITE ${_lcp_dir}/short.lcp "2\n2 1\n1 2\n-1\n")
 file(WRITE ${_lcp_dir}/word.lcp "2\n2 1\n1 x\n-1 -1\n")
 file(WRITE ${_lcp_dir}/nonsquare.lcp "2\n2 1 0\n1 2 0\n-1 -1\n")
+file(WRITE ${_lcp_dir}/huge_n.lcp "1000000000\n1\n-1\n")
+# PSD and infeasible (w1 + w2 = -2 for every z): PGS drifts off, z ~ 2e4 with w = (-2, 0).
+file(WRITE ${_lcp_dir}/infeasible_psd.lcp "2\n1 -1\n-1 1\n-1 -1\n")
+# Copositive, not copositive-plus, with the solution z = (1, 1): Lemke ends on a ray.
+file(WRITE ${_lcp_dir}/copositive.lcp "2\n0 1\n1 0\n-1 -1\n")
 foreach(solver lemke bpp pgs enumerative newton)
   nsts_example_test(lcp_solve_${solver} lcp_solve 0
                     "^0.333333333.*\n0.333333333.*status=solved"
@@ -53,6 +80,40 @@ nsts_example_test(lcp_solve_nonsquare lcp_solve 2 "non-square 3 x 2" ${_lcp_dir}
 nsts_example_test(lcp_solve_missing lcp_solve 2 "cannot be opened" ${_lcp_dir}/none.lcp)
 nsts_example_test(lcp_solve_omega lcp_solve 2 "--omega = 1.5 applies to --solver pgs only"
                   --omega 1.5 ${_lcp_dir}/spd.lcp)
+# Tunables out of range never reach a backend: NaN (which every comparison lets through),
+# negative, a tolerance of 1 or more (it would accept z = 0 on a problem without a solution);
+# one short line naming the flag, the value and the range (the whole output: ^...$).
+nsts_example_test(lcp_solve_tol_nan lcp_solve 2
+                  "^lcp_solve: --tol = nan: must be a number in [(]0, 1[)]\n$"
+                  --tol nan ${_lcp_dir}/spd.lcp)
+nsts_example_test(lcp_solve_tol_one lcp_solve 2
+                  "^lcp_solve: --tol = 1: must be a number in [(]0, 1[)]\n$"
+                  --tol 1 ${_lcp_dir}/spd.lcp)
+nsts_example_test(lcp_solve_tol_negative lcp_solve 2
+                  "^lcp_solve: --tol = -1: must be a number in [(]0, 1[)]\n$"
+                  --tol -1 ${_lcp_dir}/spd.lcp)
+nsts_example_test(lcp_solve_tol_word lcp_solve 2 "^lcp_solve: --tol = abc: not a number"
+                  --tol abc ${_lcp_dir}/spd.lcp)
+nsts_example_test(lcp_solve_omega_nan lcp_solve 2
+                  "^lcp_solve: --omega = nan: must be a number in [(]0, 2[)]\n$"
+                  --solver pgs --omega nan ${_lcp_dir}/spd.lcp)
+nsts_example_test(lcp_solve_max_iter_negative lcp_solve 2
+                  "^lcp_solve: --max-iter = -1: must be an integer in [[]1, 2147483647[]]\n$"
+                  --max-iter -1 ${_lcp_dir}/spd.lcp)
+nsts_example_test(lcp_solve_directory lcp_solve 2 "FILE = .*lcp_cases: is a directory"
+                  ${_lcp_dir})
+nsts_example_test(lcp_solve_huge_n lcp_solve 2
+                  "huge_n.lcp: the dimension n = 1000000000 is above the limit 100000"
+                  ${_lcp_dir}/huge_n.lcp)
+# Statuses named for what they prove: PGS's diverging iterate on an infeasible PSD problem passes
+# the componentwise measure at 1e-3 but not the data-relative one; Lemke's ray on a copositive
+# problem that has a solution.
+nsts_example_test(lcp_solve_roundoff_limited lcp_solve 1 "status=roundoff_limited"
+                  --solver pgs --tol 1e-3 ${_lcp_dir}/infeasible_psd.lcp)
+nsts_example_test(lcp_solve_ray lcp_solve 1 "solver=lemke status=ray_termination"
+                  ${_lcp_dir}/copositive.lcp)
+nsts_example_test(lcp_solve_copositive_enumerative lcp_solve 0 "^1\n1\n.*status=solved"
+                  --solver enumerative ${_lcp_dir}/copositive.lcp)
 
 # The RK–Moreau hybrids: a run of each, and a tableau that does not belong to the integrator.
 nsts_example_test(ball_rk_moreau bouncing_ball 0
@@ -127,3 +188,78 @@ else()
 endif()
 nsts_example_test(ball_heuristic_without_event_driven bouncing_ball 2
                   "--rest-heuristic.*only for --integrator event-driven" --rest-heuristic)
+
+# Long runs, numerical failure, bad values found by the scene or the loop: never a crash, never a
+# silent wrong result.
+# The error measurement streams (memory independent of the number of steps): 5·10⁵ steps of the
+# ball fit in 400 MB of virtual memory (about 30 MB resident; keeping the trajectory and the
+# sampled exact graph took 650 MB resident, and std::bad_alloc at 10⁷ steps). ulimit -v does
+# not go with AddressSanitizer's shadow memory: not under NSTS_SANITIZE.
+if(NOT NSTS_SANITIZE)
+  nsts_example_check(ball_long_run_in_bounded_memory bouncing_ball 0
+                     "steps=500000 .*err_q_L1=1\\.[0-9]+e-04 .*err_q_hausdorff=1\\.166620e-04"
+                     VMEM_KB 400000 ARGS --h 1e-4 --T 50)
+  # Out of memory is a message and exit 1, not an abort: the ball with rho = 1 bounces every
+  # 2 time units, and its exact solution's 999,999 flights on [0, 2e6] do not fit in 60 MB.
+  nsts_example_check(ball_out_of_memory_is_reported bouncing_ball 1 "bouncing_ball: out of memory"
+                     VMEM_KB 60000 ARGS --rho 1 --T 1999999 --h 1e4)
+  # A valid long run measured past the in-memory measurement's 10⁸ samples (which ended it with
+  # "invalid parameter: max_spacing" after all the work): about 10 s, label long.
+  nsts_example_check(oscillator_run_past_1e8_samples linear_oscillator 0
+                     "status=success steps=1260000 .*err_q_hausdorff=[0-9.]+e-0[0-9]"
+                     LABEL long ARGS --T 12600 --h 0.01)
+endif()
+# A step count beyond the loop's limit (h = 1e-300 over [0, 5]: 5e300 steps, beyond even the
+# range of its counter) is rejected, naming h, T and the limit (it ran 0 steps and exited 0 with
+# NaN errors).
+nsts_example_test(ball_step_count_beyond_the_limit bouncing_ball 2
+                  "invalid parameter: h = 1e-300: gives .* steps over \\[t0, T\\] = \\[0, 5\\]: more than the limit of 281474976710656"
+                  --h 1e-300)
+# Horizons with more impacts than the exact solution keeps (rho = 1: 5·10⁷ bounces up to 1e8):
+# refused by name (it died of std::bad_alloc).
+nsts_example_test(ball_too_many_impacts bouncing_ball 2
+                  "invalid parameter: T = 100000000: the solution has more than 1000000 impacts"
+                  --rho 1 --T 1e8 --h 1e7)
+nsts_example_test(oscillator_too_many_impacts linear_oscillator 2
+                  "invalid parameter: T = 100000000: the solution has more than 1000000 impacts"
+                  --rho 1 --T 1e8 --h 1e7)
+# A measurement that would sample the exact solution at more than 1e10 points is refused
+# before the run.
+nsts_example_test(ball_measurement_too_long bouncing_ball 2
+                  "invalid parameter: T = 10000000: the error measurement samples the exact solution every"
+                  --T 1e7 --h 1e-3)
+# Parameters whose derived quantities overflow name the cause (it ended on "e[0] = -nan").
+nsts_example_test(oscillator_overflowing_frequency linear_oscillator 2
+                  "invalid parameter: k/m = inf: must be finite: the natural frequency sqrt\\(k/m\\) overflows"
+                  --m 1e-300 --k 1e300)
+nsts_example_test(ball_overflowing_energy bouncing_ball 2
+                  "invalid parameter: v0\\^2 \\+ \\(k/m\\) q0\\^2 - 2 \\(f/m\\) q0 = inf"
+                  --f -1e300 --q0 1e300)
+# θ = 0 on a stiff oscillator with a large step blows up, the overflow reaching the LCP of a
+# contact step: non_finite, exit 1 (it said lcp_failed).
+nsts_example_test(oscillator_overflow_is_non_finite linear_oscillator 1
+                  "status=non_finite steps=449 .*integration stopped at t = 22.45[0-9]*: non_finite"
+                  --theta 0 --k 1e4 --h 0.05 --T 100)
+# A window constant that makes the window longer than the step: capped, said on stderr, and
+# the ball still bounces (with C = 1e20 it was closed onto the ground at t = 0: q_L1 = 0.86).
+nsts_example_test(ball_window_longer_than_the_step bouncing_ball 0
+                  "C=1e\\+20 .*status=success .*err_q_L1=[0-9.]+e-04 .*note: --C = 1e\\+20: the critical window C h\\^6 = 86.7362 exceeds the step"
+                  --integrator rk-moreau --C 1e20)
+# CSV write errors are reported (exit 1, naming the file); a run refused for a bad value
+# creates no CSV and leaves an existing one as it was; a summary that cannot be written is an
+# error too.
+nsts_example_test(ball_csv_write_error bouncing_ball 1
+                  "status=success .*bouncing_ball: --csv = /dev/full: write failed \\(No space left on device\\)"
+                  --csv /dev/full)
+nsts_example_test(oscillator_csv_not_created_by_a_refused_run linear_oscillator 2
+                  "invalid parameter: k/m = inf.*CSV absent" --m 1e-300 --k 1e300
+                  --csv refused_run.csv)
+nsts_example_check(oscillator_csv_kept_by_a_refused_run linear_oscillator 2
+                   "invalid parameter: k/m = inf.*CSV keep me  rows 1" CSV_BEFORE "keep me"
+                   ARGS --m 1e-300 --k 1e300 --csv kept_by_refused_run.csv)
+nsts_example_check(ball_csv_replaces_an_existing_file bouncing_ball 0
+                   "status=success.*CSV t,q,v 0,1,0 rows 66" CSV_BEFORE "old contents"
+                   ARGS --h 0.078125 --csv replaced.csv)
+nsts_example_check(ball_summary_write_error bouncing_ball 1
+                   "bouncing_ball: writing the summary to standard output failed"
+                   STDOUT_FILE /dev/full ARGS --h 0.0625)

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "integrate_test_support.hpp"
@@ -291,6 +292,37 @@ TEST(IntegrateConst, BadEndTimeThrowsNamingT) {
   stub_stepper s;
   auto x = initial_state(1.0);
   EXPECT_TRUE(throws_with([&] { nsts::integrate_const(s, x, 0.5, 0.1); }, {"T = 0.5"}));
+}
+
+// A step count beyond max_constant_steps = 2⁴⁸ (T/h = 5e300 did not even fit the loop's counter:
+// its conversion to long was undefined, in practice a run of 0 steps reported as success) is
+// rejected before any step or observation, naming h, T and the limit; up to the limit the count
+// is exact, the last steps included (the 8-ulp slack stays below half a step).
+TEST(IntegrateConst, StepCountBeyondTheLimitIsRejectedNamingHAndT) {
+  for (const auto& [T, h] : {std::pair{5.0, 1e-300}, std::pair{0x1p63, 1.0},
+                             std::pair{0x1p48 + 1.0, 1.0}, std::pair{1e300, 1e-10}}) {
+    stub_stepper s;
+    auto x = initial_state(0.0);
+    time_recorder obs;
+    EXPECT_TRUE(throws_with([&] { nsts::integrate_const(s, x, T, h, obs); },
+                            {"h = ", "steps over [t0, T] = [0, ",
+                             "more than the limit of 281474976710656"}))
+        << T << " " << h;
+    EXPECT_TRUE(s.h_seen.empty());
+    EXPECT_TRUE(obs.t.empty());
+    EXPECT_EQ(x.t, 0.0);
+  }
+  EXPECT_TRUE(throws_with([] { (void)nsts::constant_step_count(0.0, 5.0, 1e-300); },
+                          {"h = 1e-300: gives (T - t0)/h = 4.9999999999999997e+300 steps over "
+                           "[t0, T] = [0, 5]: more than the limit of 281474976710656"}));
+  EXPECT_TRUE(throws_with([] { (void)nsts::constant_step_count(0.0, 5.0, 1e-300, "h_out"); },
+                          {"h_out = 1e-300: gives (T - t0)/h_out"}));
+  EXPECT_EQ(nsts::max_constant_steps, 1L << 48);
+  EXPECT_EQ(nsts::constant_step_count(0.0, 0x1p48, 1.0), 1L << 48);
+  EXPECT_EQ(nsts::constant_step_count(0.0, 0x1p48 - 1.0, 1.0), (1L << 48) - 1);
+  EXPECT_EQ(nsts::constant_step_count(0.0, 0x1p47 + 0.5, 1.0), (1L << 47) + 1);
+  EXPECT_EQ(nsts::constant_step_count(1.0, 1.0, 0.1), 0);
+  EXPECT_EQ(nsts::constant_step_count(0.0, 1.0, 0.1), 10);
 }
 
 TEST(IntegrateConst, ObserverByValueByReferenceAndDefault) {

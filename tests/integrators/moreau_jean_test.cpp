@@ -6,6 +6,7 @@
 #include "nsts_test_support.hpp"
 #include "test_scenes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -205,6 +206,80 @@ TEST(MoreauJean, OverflowOfTheVelocityAloneIsReported) {
     EXPECT_TRUE(mj.step(x, 1.0).ok());
     EXPECT_TRUE(std::isfinite(x.v(0)));
   }
+}
+
+// θ = 0 (explicit) on the impacting oscillator with a large step is unstable: the state grows
+// by about (h ω)² a period until the step's data overflow. The last steps are contact steps,
+// so the overflow reaches the LCP first (b = Hᵀv_free + ρU_k is ±∞ or NaN, and the LCP is not
+// solved): that is a non-finite step, reported as such (it was lcp_failed), with the state the
+// last finite one — by step(), by step_n(), through integrate_const, and by the projected
+// variant, whose Moreau–Jean step it is.
+TEST(MoreauJeanOverflow, ThroughTheLcpIsNonFinite) {
+  struct overflow_case {
+    double k, h;
+  };
+  for (const overflow_case c : {overflow_case{1.0, 3.0}, overflow_case{10.0, 0.5}}) {
+    SCOPED_TRACE("k = " + std::to_string(c.k) + ", h = " + std::to_string(c.h));
+    const auto model = oscillator(1.0, 0.0, c.k, 0.0, 0.5);
+    nsts::moreau_jean<nsts::scenes::linear_oscillator_model> mj(model, {0.0, 0.5});
+    state<1> x{0.0, vector<1>(1.0), vector<1>(0.0)};
+    state<1> last_good = x;
+    nsts::step_result r;
+    long steps = 0;
+    for (; steps < 100000; ++steps) {
+      last_good = x;
+      r = mj.step(x, c.h);
+      if (!r.ok()) break;
+    }
+    EXPECT_EQ(r.status, nsts::step_status::non_finite);
+    EXPECT_GE(r.work.lcp_solves, 1) << "the overflow must reach the LCP";
+    EXPECT_TRUE(nsts_test::same_bits(x, last_good));
+    EXPECT_TRUE(std::isfinite(x.q(0)) && std::isfinite(x.v(0)));
+    EXPECT_GT(std::max(std::abs(x.q(0)), std::abs(x.v(0))), 1e300) << "it blew up first";
+    // step_n stops at the same step with the same state.
+    nsts::moreau_jean<nsts::scenes::linear_oscillator_model> mj_n(model, {0.0, 0.5});
+    state<1> y{0.0, vector<1>(1.0), vector<1>(0.0)};
+    const auto res_n = mj_n.step_n(y, c.h, 100000);
+    EXPECT_EQ(res_n.status, nsts::step_status::non_finite);
+    EXPECT_EQ(res_n.steps, steps);
+    EXPECT_TRUE(nsts_test::same_bits(y, last_good));
+    // integrate_const reports it with the time reached.
+    nsts::moreau_jean<nsts::scenes::linear_oscillator_model> mj_i(model, {0.0, 0.5});
+    state<1> z{0.0, vector<1>(1.0), vector<1>(0.0)};
+    const auto res = nsts::integrate_const(mj_i, z, 1e6, c.h);
+    EXPECT_EQ(res.status, nsts::step_status::non_finite);
+    EXPECT_EQ(res.steps, steps);
+    EXPECT_EQ(z.q(0), last_good.q(0));
+    EXPECT_EQ(z.v(0), last_good.v(0));
+    // The projected variant takes the same Moreau–Jean step.
+    nsts::moreau_jean_projected<nsts::scenes::linear_oscillator_model> projected(model,
+                                                                                {0.0, 0.5});
+    state<1> w{0.0, vector<1>(1.0), vector<1>(0.0)};
+    nsts::step_result rp;
+    for (long k = 0; k < 100000 && rp.ok(); ++k) rp = projected.step(w, c.h);
+    EXPECT_EQ(rp.status, nsts::step_status::non_finite);
+  }
+}
+
+// A genuine LCP failure with finite data stays lcp_failed (LcpFailureLeavesStateUntouched);
+// an overflow inside the nonlinear path's Newton iteration is non_finite too (it was reported
+// as newton_not_converged): a user force of 1e200 q² at q = 1e60 is +∞ at the first iterate.
+TEST(MoreauJeanOverflow, InTheNewtonIterationIsNonFinite) {
+  auto model = nsts::make_system(
+      nsts::constant_inertia<1>(1.0),
+      nsts::make_user_force<1>([](double, const vector<1>& q, const vector<1>&) {
+        return vector<1>(1e200 * q(0) * q(0));
+      }),
+      nsts::make_user_constraints<1, 1>(
+          1, [](const vector<1>& q) { return vector<1>(q(0)); },
+          [](const vector<1>&) { return matrix<1, 1>(1.0); }),
+      nsts::newton_impact_law<1>(vector<1>(0.5)));
+  nsts::moreau_jean<decltype(model)> mj(model, {1.0, 0.5});
+  const state<1> start{0.0, vector<1>(1e60), vector<1>(0.0)};
+  state<1> x = start;
+  const auto r = mj.step(x, 0.1);
+  EXPECT_EQ(r.status, nsts::step_status::non_finite);
+  EXPECT_TRUE(nsts_test::same_bits(x, start));
 }
 
 TEST(MoreauJean, LcpFailureLeavesStateUntouched) {

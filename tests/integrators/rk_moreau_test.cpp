@@ -389,6 +389,38 @@ TEST(RkMoreauFailure, NewtonCapIsReportedAndTheStateIsUntouched) {
   EXPECT_GE(r.work.newton_iterations, 1);
 }
 
+// A window constant so large that C hᵖ⁺¹ exceeds the step (C = 1e20: 87 steps long at
+// h = 2⁻¹⁰ with Radau IIA 5) is capped at the step (rk_moreau_parameters::C). Uncapped, the
+// closing rule's tolerances, which grow with the window, closed the contact of the ball 1 above
+// the ground at t = 0 and projected it onto the ground (q jumped to 0, the run "succeeded").
+// Capped, the smooth phases keep their RK steps (the first step is the exact parabola), each
+// step with an event is one Moreau step, and the run has Moreau–Jean's error, O(h).
+TEST(RkMoreauWindow, WindowLongerThanTheStepIsCappedAtTheStep) {
+  namespace sc = nsts::scenes;
+  const double h = 1.0 / 1024, T = 5.0;
+  const sc::bouncing_ball_exact exact(sc::bouncing_ball_parameters{}, T);
+  nsts::rk_moreau_parameters p;
+  p.C = 1e20;
+  const auto check = [&](auto stepper, const char* name) {
+    SCOPED_TRACE(name);
+    auto x = sc::bouncing_ball_initial_state();
+    const auto r = stepper.step(x, h);
+    ASSERT_TRUE(r.ok());
+    EXPECT_NEAR(x.q(0), 1.0 - h * h, 1e-15) << "q = 1 + f h²/2 in free flight";
+    EXPECT_FALSE(stepper.closed_contacts()(0));
+    nsts::trajectory<1> traj;
+    const auto res = nsts::integrate_const(stepper, x, T, h, traj);
+    ASSERT_TRUE(res.ok());
+    EXPECT_GT(res.work.critical_windows, 5) << "the bounces go through Moreau steps";
+    const auto e = nsts::measure_errors(traj.times(), traj.q(), traj.v(), exact, h / 8);
+    EXPECT_LT(e.q_L1, 2e-3);         // Moreau–Jean's at this h: 7.2e-4
+    EXPECT_LT(e.q_uniform, 4e-3);    // 1.5e-3
+  };
+  check(nsts::rk_moreau<ball_model, nsts::radau_iia_5>(sc::make_bouncing_ball(), p), "radau5");
+  check(nsts::half_explicit_rk_moreau<ball_model, nsts::classical_rk4>(sc::make_bouncing_ball(), p),
+        "rk4");
+}
+
 TEST(RkMoreauFailure, WindowCapFallsBackToOneMoreauStepAndSaysSo) {
   nsts::rk_moreau_parameters p;
   p.max_windows_per_step = 2;

@@ -1,3 +1,3 @@
-nsts_add_test(norms_grid_norms_test LABEL unit SOURCES grid_norms_test.cpp)
-nsts_add_test(norms_hausdorff_test LABEL unit SOURCES hausdorff_test.cpp)
-nsts_add_test(norms_order_fit_test LABEL unit SOURCES order_fit_test.cpp)
+nsts_add_test(norms_test LABEL unit UNITY_BATCH 3
+              SOURCES grid_norms_test.cpp hausdorff_test.cpp order_fit_test.cpp)
+nsts_add_test(norms_streaming_errors_test LABEL unit SOURCES streaming_errors_test.cpp)

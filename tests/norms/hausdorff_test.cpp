@@ -15,6 +15,7 @@
 
 namespace {
 
+using nsts_test::nan;
 using nsts_test::throws_naming;
 
 using nsts::graph;
@@ -311,7 +312,6 @@ TEST(GridGraph, RejectsBadInput) {
 
 TEST(HausdorffDistance, RejectsBadInput) {
   const graph ok{{0.0, 0.0}, {1.0, 1.0}};
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(hausdorff_distance({}, ok), nsts::invalid_argument);
   EXPECT_TRUE(throws_naming([&] { hausdorff_distance({}, ok); }, "a is empty"));
   EXPECT_TRUE(throws_naming(

@@ -22,7 +22,7 @@ using nsts_test::expect_invalid;
 using nsts::scenes::bouncing_ball_exact;
 using nsts::scenes::bouncing_ball_parameters;
 
-constexpr double inf = std::numeric_limits<double>::infinity();
+using nsts_test::inf;
 
 struct position_velocity {
   double q;
@@ -289,6 +289,21 @@ TEST(BouncingBallExact, RejectsBadParameters) {
   expect_invalid(with([](bouncing_ball_parameters&) {}, -1.0), "T");
   expect_invalid(with([](bouncing_ball_parameters&) {}, inf), "T");
   EXPECT_THROW(with([](bouncing_ball_parameters& p) { p.rho = 2.0; })(), nsts::invalid_argument);
+  // Finite data whose initial energy v0² − 2 f q0 overflows.
+  expect_invalid(with([](bouncing_ball_parameters& p) { p.f = -1e300, p.q0 = 1e300; }),
+                 "v0^2 + (k/m) q0^2 - 2 (f/m) q0 = inf");
+}
+
+// The elastic ball bounces every 2 time units forever: past max_impacts impacts on [0, T] the
+// constructor stops naming T (T = 1e8 died of std::bad_alloc).
+TEST(BouncingBallExact, MoreImpactsThanTheBoundAreRefusedNamingT) {
+  bouncing_ball_parameters p;
+  p.rho = 1.0;
+  EXPECT_EQ(bouncing_ball_exact(p, 20.0, 10).impact_times().size(), 10u);  // 1, 3, …, 19
+  expect_invalid([&] { (void)bouncing_ball_exact(p, 21.0, 10); },
+                 "T = 21: the solution has more than 10 impacts on [0, T] (impact 11 at t = 21)");
+  expect_invalid([&] { (void)bouncing_ball_exact(p, 1e8); },
+                 "T = 100000000: the solution has more than 1000000 impacts");
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ using nsts_test::expect_invalid;
 using nsts::scenes::linear_oscillator_exact;
 using nsts::scenes::linear_oscillator_parameters;
 
-constexpr double inf = std::numeric_limits<double>::infinity();
+using nsts_test::inf;
 constexpr double pi = 3.14159265358979323846;
 
 // Properties every solution has: q continuous and ≥ 0 (to round-off), v⁺ = −ρ v⁻ at each
@@ -453,6 +453,49 @@ TEST(LinearOscillatorExact, RejectsBadParameters) {
   expect_invalid(with([](P&) {}, 0.0), "T");
   expect_invalid(with([](P&) {}, std::nan("")), "T");
   EXPECT_THROW(with([](P& p) { p.m = 0.0; })(), nsts::invalid_argument);
+}
+
+// Each parameter finite, but a quantity the closed forms are built from overflows (or a
+// positive rate underflows to 0): rejected naming that quantity and the parameters, where it
+// ended in a NaN far from its cause ("e[0] = -nan: must be finite" in the examples).
+TEST(LinearOscillatorExact, RejectsParametersWhoseDerivedQuantitiesOverflow) {
+  const auto with = [](auto change) {
+    return [change] {
+      linear_oscillator_parameters p;
+      change(p);
+      (void)linear_oscillator_exact(p, 5.0);
+    };
+  };
+  using P = linear_oscillator_parameters;
+  expect_invalid(
+      with([](P& p) { p.m = 1e-300, p.k = 1e300; }),
+      "k/m = inf: must be finite: the natural frequency sqrt(k/m) overflows (m = 1e-300");
+  expect_invalid(with([](P& p) { p.m = 1e-300, p.c = 1e300; }), "c/m = inf");
+  expect_invalid(with([](P& p) { p.m = 1e300, p.k = 1e-300; }),
+                 "k/m = 0: must be > 0: the natural frequency sqrt(k/m) underflows");
+  expect_invalid(with([](P& p) { p.m = 1e-300, p.f = 1e300; }), "f/m = inf");
+  expect_invalid(with([](P& p) { p.k = 1e-320, p.f = 1e300; }), "f/k = inf");
+  expect_invalid(with([](P& p) { p.c = 1e200; }), "(c^2 - 4mk)/(4m^2) = inf");
+  expect_invalid(with([](P& p) { p.k = 1e300, p.q0 = 1e10; }),
+                 "(f - c v0 - k q0)/m = -inf: must be finite: the initial acceleration");
+  expect_invalid(with([](P& p) { p.v0 = 1e200; }), "v0^2 + (k/m) q0^2 - 2 (f/m) q0 = inf");
+  // Tiny data whose quotients are representable are fine (ω = 1 here).
+  EXPECT_NO_THROW(with([](P& p) { p.m = 1e-150, p.k = 1e-150; })());
+}
+
+// Impacts that never accumulate (ρ = 1) number T / (flight time): past `max_impacts` on
+// [0, T] the constructor stops with an error naming T instead of filling the memory (10⁸ / π
+// impacts took gigabytes and died of std::bad_alloc).
+TEST(LinearOscillatorExact, MoreImpactsThanTheBoundAreRefusedNamingT) {
+  linear_oscillator_parameters p;
+  p.rho = 1.0;
+  // Impacts at π/2 + nπ: 10 on [0, 30] (the last at 29.85).
+  EXPECT_EQ(linear_oscillator_exact(p, 30.0, 10).impact_times().size(), 10u);
+  expect_invalid([&] { (void)linear_oscillator_exact(p, 33.0, 10); },
+                 "T = 33: the solution has more than 10 impacts on [0, T] (impact 11 at t = 32.98");
+  expect_invalid([&] { (void)linear_oscillator_exact(p, 1e8); },
+                 "T = 100000000: the solution has more than 1000000 impacts");
+  EXPECT_EQ(linear_oscillator_exact::default_max_impacts, 1000000u);
 }
 
 }  // namespace

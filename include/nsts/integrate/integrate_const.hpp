@@ -4,10 +4,42 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <nsts/core/errors.hpp>
 #include <nsts/core/status.hpp>
 
 namespace nsts {
+
+/// The most steps a constant-step loop takes, 2⁴⁸ (2.8·10¹⁴: weeks of 1-DOF steps). Up to it the
+/// step count below is ⌈(T − t0)/h⌉ exactly when h divides T − t0 (its slack of 8 ulps of the
+/// ratio is at most half a step) and the grid t0 + k·h resolves every step; beyond, the slack
+/// would merge the last steps into one longer than h, and at 2⁶³ the count would not even fit
+/// the loop's counter.
+inline constexpr long max_constant_steps = 281474976710656L;  // 2^48
+
+/// The step count n = ⌈(T − t0)/h⌉ of a constant-step loop over [t0, T] (integrate_const,
+/// integrate_event_driven's output grid), with a slack of a few ulps so that T = t0 + n·h up to
+/// rounding gives n steps, not n + 1; 0 when T = t0.
+/// @param h_name the step's name in the messages ("h", "h_out").
+/// @throws nsts::invalid_argument naming h (and T) for h ≤ 0 or non-finite, T non-finite or
+///   before t0, or a count beyond max_constant_steps (e.g. h = 1e-300 over [0, 5], whose count
+///   5e300 does not even fit the loop's counter: its conversion was undefined behaviour, in
+///   practice a run of 0 steps reported as success).
+inline long constant_step_count(double t0, double T, double h, const char* h_name = "h") {
+  detail::require_positive(h_name, h);
+  detail::require(std::isfinite(T) && T >= t0, "T", T, "must be finite and >= the initial time");
+  const double span = T - t0;
+  if (span <= 0.0) return 0;
+  const double steps = std::ceil(span / h * (1.0 - 8 * std::numeric_limits<double>::epsilon()));
+  if (!(steps <= static_cast<double>(max_constant_steps))) {  // (an infinite ratio included)
+    const std::string why = "gives (T - t0)/" + std::string(h_name) + " = " +
+                            detail::format_value(span / h) + " steps over [t0, T] = [" +
+                            detail::format_value(t0) + ", " + detail::format_value(T) +
+                            "]: more than the limit of " + std::to_string(max_constant_steps);
+    detail::require(false, h_name, h, why.c_str());
+  }
+  return static_cast<long>(steps);
+}
 
 /// Observer that does nothing.
 struct null_observer {
@@ -24,19 +56,14 @@ struct null_observer {
 /// the result carries the failure status and the time reached.
 ///
 /// @tparam Stepper models the Stepper concept: `step_result step(state&, double h)`.
-/// Throws nsts::invalid_argument for h ≤ 0 or T < t_0 (naming them).
+/// Throws nsts::invalid_argument for h ≤ 0 or T < t_0 (naming them), and for a step count
+/// beyond max_constant_steps (naming h, T and the limit; see constant_step_count), before any
+/// step or observation.
 template <class Stepper, class State, class Observer = null_observer>
 integrate_result integrate_const(Stepper& stepper, State& x, double T, double h,
                                  Observer&& observer = {}) {
-  detail::require_positive("h", h);
-  detail::require(std::isfinite(T) && T >= x.t, "T", T, "must be finite and >= the initial time");
   const double t0 = x.t;
-  const double span = T - t0;
-  // A few ulps of slack: T = t0 + n·h up to rounding gives n steps, not n + 1.
-  const double ratio = span / h;
-  const long n = span <= 0.0 ? 0
-                             : static_cast<long>(std::ceil(
-                                   ratio * (1.0 - 8 * std::numeric_limits<double>::epsilon())));
+  const long n = constant_step_count(t0, T, h);
   integrate_result res;
   res.t = t0;
   observer(static_cast<const State&>(x));

@@ -14,6 +14,7 @@
 #include <nsts/integrators/detail/active_lcp.hpp>
 #include <nsts/lcp/lcp_backend.hpp>
 #include <nsts/model/concepts.hpp>
+#include <nsts/model/inertia/mass_check.hpp>
 
 namespace nsts {
 namespace detail {
@@ -31,6 +32,26 @@ template <int N>
 bool time_and_positions_finite(const state<N>& s) {
   const double d = (s.t - s.t) + (s.q.array() - s.q.array()).sum();
   return d == d;
+}
+
+/// Whether every coefficient of a dense or sparse matrix (or vector) is finite.
+template <class M>
+bool all_finite(const M& m) {
+  if constexpr (std::is_base_of_v<Eigen::SparseMatrixBase<M>, M>) {
+    return m.coeffs().allFinite();
+  } else {
+    return m.allFinite();
+  }
+}
+
+/// Whether the data of a step's LCP is finite: the free velocity, the LCP's vector
+/// (b = Gᵀv_free + ρU_k) and its matrix W. A step whose LCP was not solved reports non_finite
+/// when it is not — a run blowing up (θ = 0 on a stiff spring: the state grows until the LCP
+/// sees ±∞ or NaN) — and lcp_failed (a genuine failure of the backend) when it is. Called on
+/// the failing path only: a step whose LCP is solved pays nothing for it.
+template <class V, class B, class W>
+bool lcp_data_finite(const V& v_free, const B& b, const W& w) {
+  return all_finite(v_free) && all_finite(b) && all_finite(w);
 }
 
 /// dst = src; for run-time sizes a swap of the buffers instead (src then holds dst's old
@@ -87,8 +108,12 @@ struct moreau_jean_parameters {
 /// reported as newton_not_converged.
 ///
 /// Failure (LCP not solved, Newton not converged, a non-finite result) leaves the state as it
-/// was and is reported in the step_result. Bad input (h ≤ 0, θ or γ outside [0, 1], sizes,
-/// non-finite state) throws nsts::invalid_argument naming the parameter.
+/// was and is reported in the step_result. An overflow is non_finite whichever way it shows:
+/// in the new state, in the LCP's data (the free velocity, W or the LCP's vector: the LCP then
+/// fails, and the step reports non_finite rather than lcp_failed — tested on the failing path
+/// only), or in a Newton iterate. Bad input (h ≤ 0, θ or γ outside [0, 1], sizes,
+/// non-finite state) throws nsts::invalid_argument naming the parameter, and so does a mass
+/// M(q) that is not positive definite at the first Newton iterate of a step ("M(q)", q).
 ///
 /// **Memory.** Compile-time sizes never touch the heap. With run-time sizes the step's vectors
 /// and the LTI operators are sized on the first step; the LCP's work storage (the extracted
@@ -188,7 +213,14 @@ class moreau_jean {
         trial_step(y, h, w, r);
         if (!r.ok() || !detail::time_and_positions_finite(w.next)) {
           // (step() reports the same: its input here is finite, so it would not throw)
-          res.status = r.ok() ? step_status::non_finite : r.status;
+          if (r.ok()) {
+            res.status = step_status::non_finite;
+          } else {
+            const state_type from = y;  // (a copy: y's address stays out of the loop)
+            res.status = r.status == step_status::lcp_failed && !lti_lcp_data_finite(from, h)
+                             ? step_status::non_finite
+                             : r.status;
+          }
           break;
         }
         y = w.next;
@@ -295,8 +327,45 @@ class moreau_jean {
   // takes and returns the status, not the step_result: r's address reaching an out-of-line
   // call would keep r in memory in the caller's loop.)
   NSTS_COLD step_status failure_status(const state_type& x, double h, step_status s) const {
-    if constexpr (Model::is_lti) check_step_input(x, h);
+    if constexpr (Model::is_lti) {
+      check_step_input(x, h);
+      if (s == step_status::lcp_failed && !lti_lcp_data_finite(x, h)) {
+        return step_status::non_finite;
+      }
+    }
     return s == step_status::success ? step_status::non_finite : s;
+  }
+
+  // Whether the LCP data of the LTI step from x (its free velocity, its vector b, W) are finite,
+  // computed again as step_lti computes them (the same operations: the same values). Only for a
+  // step whose LCP failed: an overflow there is non_finite, not lcp_failed.
+  NSTS_COLD bool lti_lcp_data_finite(const state_type& x, double h) const {
+    if constexpr (Model::is_lti) {
+      const auto& H = model_.constraints().jacobian();
+      vector_type v_free;
+      if constexpr (lti_has_C || lti_has_K) {
+        v_free = B_ * x.v;
+      } else {
+        v_free = x.v;
+      }
+      if constexpr (lti_has_K) v_free += D_ * x.q;
+      if constexpr (lti_constant_load) {
+        v_free += a_;
+      } else if constexpr (force_type::has_load) {
+        const vector_type load = h * model_.force().load(x.t + p_.theta * h);
+        vector_type dv_load;
+        mhat_solve_into(dv_load, load, x.q);
+        v_free += dv_load;
+      }
+      const contact_vector Uk = H.transpose() * x.v;
+      contact_vector b = H.transpose() * v_free;
+      b += model_.impact_law().restitution().cwiseProduct(Uk);
+      return detail::lcp_data_finite(v_free, b, W_);
+    } else {
+      static_cast<void>(x);
+      static_cast<void>(h);
+      return true;
+    }
   }
 
   // ---- LTI fast path ------------------------------------------------------------------------
@@ -442,6 +511,8 @@ class moreau_jean {
     b.noalias() = H.transpose() * v_free;
     b += rho.cwiseProduct(Uk);
     if (!solve_lcp(W_, b, (gbar.array() <= 0.0), P, w, r)) {
+      // (non_finite when the LCP's data overflowed: told apart off the hot path, by
+      // failure_status, so that this step keeps v_free and b in no register for it)
       r.status = step_status::lcp_failed;
       return;
     }
@@ -493,6 +564,12 @@ class moreau_jean {
       const vector_type v_theta = (1.0 - th) * x.v + th * v;
       const vector_type q_theta = x.q + (h * th) * v_theta;
       const matrix_nn Mq = sys.inertia().mass(q_theta);
+      // M(q) must be positive definite (the LU of J below would accept an indefinite one and
+      // accelerate the body the wrong way): checked once per step, at the first iterate of
+      // q_{k+θ}, by one Cholesky factorization; a constant inertia checked its M when built.
+      if constexpr (!Model::inertia_type::is_constant) {
+        if (it == 1) detail::require_positive_definite_mass_matrix(Mq, q_theta);
+      }
       const vector_type F = sys.force()(t_theta, q_theta, v_theta);
       matrix_nn J = Mq;
       if constexpr (detail::force_depends_on_state<force_type>()) {
@@ -512,7 +589,8 @@ class moreau_jean {
         const auto W = (G.transpose() * JinvG).eval();
         const contact_vector b = G.transpose() * v_free + rho.cwiseProduct(Uk);
         if (!solve_lcp(W, b, active, P, w, r)) {
-          r.status = step_status::lcp_failed;
+          r.status = detail::lcp_data_finite(v_free, b, W) ? step_status::lcp_failed
+                                                         : step_status::non_finite;
           return;
         }
         v_next += JinvG * P;
@@ -521,7 +599,11 @@ class moreau_jean {
       }
       const double dv = (v_next - v).template lpNorm<Eigen::Infinity>();
       v = v_next;
-      if (!std::isfinite(dv)) break;
+      if (!std::isfinite(dv)) {
+        // The iterate overflowed (v, the previous iterate, was finite): not a slow Newton.
+        r.status = step_status::non_finite;
+        return;
+      }
       if (dv <= p_.newton_tolerance * (1.0 + v.template lpNorm<Eigen::Infinity>())) {
         next.v = v;
         next.q = x.q + h * ((1.0 - th) * x.v + th * v);

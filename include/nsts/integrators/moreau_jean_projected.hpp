@@ -27,7 +27,8 @@ struct projection_parameters {
 /// contacts (enlarged if the correction violates another); for nonlinear g the linearized LCP
 /// `0 ≤ g(q) + G(q)ᵀM(q)⁻¹G(q)Δτ ⊥ Δτ ≥ 0` is iterated until `g ≥ −tolerance`.
 /// The scheme has no convergence proof and can be unstable with large h on large scenes.
-/// Failure to reach the tolerance is reported as projection_failed, the state left unchanged.
+/// Failure to reach the tolerance is reported as projection_failed, the state left unchanged; an
+/// overflow (of the corrected q, or of the projection LCP's data) as non_finite.
 template <class Model, class Backend = default_lcp_backend_t<Model>>
 class moreau_jean_projected {
  public:
@@ -104,10 +105,8 @@ class moreau_jean_projected {
     step_result r = base_.step(w.trial, h);
     if (!r.ok()) return r;
     w.tau.setZero(tau_.size());
-    if (!project(w.trial.q, w, r.work)) {
-      r.status = step_status::projection_failed;
-      return r;  // base_ keeps its impulse memory, but the state is untouched
-    }
+    r.status = project(w.trial.q, w, r.work);
+    if (!r.ok()) return r;  // base_ keeps its impulse memory, but the state is untouched
     detail::commit(tau_, w.tau);
     x.t = w.trial.t;
     detail::commit(x.q, w.trial.q);
@@ -115,12 +114,17 @@ class moreau_jean_projected {
     return r;
   }
 
-  bool project(vector_type& q, workspace& w, work_counters& work) {
+  // Projects q (success, projection_failed, or non_finite when the correction overflowed q or
+  // the projection LCP's data: then it is not the projection that failed).
+  step_status project(vector_type& q, workspace& w, work_counters& work) {
     const auto& sys = base_.model();
     const auto& cons = sys.constraints();
     for (int it = 0; it < pp_.max_iterations; ++it) {
       detail::gap_into(cons, q, w.g);
-      if ((w.g.array() >= -pp_.tolerance).all()) return true;
+      if ((w.g.array() >= -pp_.tolerance).all()) {
+        // (a corrected q that overflowed to +∞ passes the gap test: checked once it moved)
+        return it == 0 || q.allFinite() ? step_status::success : step_status::non_finite;
+      }
       if constexpr (!constant_metric) {
         const auto G = cons.jacobian(q);
         MinvG_ = sys.inertia().solve(q, G);
@@ -133,13 +137,17 @@ class moreau_jean_projected {
       int n_active = 0;
       if (!detail::solve_active_lcp<max_active>(backend_, W0_, w.g, w.active, w.dtau, work,
                                                 n_active, w.lcp)) {
-        return false;
+        return detail::all_finite(q) && detail::all_finite(w.g) && detail::all_finite(W0_)
+                   ? step_status::projection_failed
+                   : step_status::non_finite;
       }
       q.noalias() += MinvG_ * w.dtau;
       w.tau += w.dtau;
     }
     detail::gap_into(cons, q, w.g);
-    return (w.g.array() >= -pp_.tolerance).all();
+    if (!q.allFinite() || !w.g.allFinite()) return step_status::non_finite;
+    return (w.g.array() >= -pp_.tolerance).all() ? step_status::success
+                                                 : step_status::projection_failed;
   }
 
   base_type base_;

@@ -249,6 +249,77 @@ struct hausdorff_probe {
   std::size_t j;
 };
 
+// The probes of the vertices of `from` against `to` (s = 0, nearest segments found from the
+// previous vertex's, the first from `hint`); returns the largest distance (0 for no vertex).
+inline double hausdorff_vertex_probes(const graph& from, const segment_index& to,
+                                      std::vector<hausdorff_probe>& probes, std::size_t hint = 0) {
+  probes.resize(from.size());
+  double best = 0.0;
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const auto [d, j] = to.nearest(from[i], hint);
+    probes[i] = {0.0, from[i], d, j};
+    hint = j;
+    best = std::max(best, d);
+  }
+  return best;
+}
+
+// The Lipschitz bound (d0 + d1 + L)/2 on d(·, B) along the segment [a, b] with end distances
+// d0, d1 (see hausdorff_branch_and_bound).
+inline double hausdorff_segment_bound(const graph_point& a, const graph_point& b, double d0,
+                                      double d1) {
+  return (d0 + d1 + max_metric(a, b)) / 2.0;
+}
+
+// The bisection of hausdorff_branch_and_bound on one segment [a, b] of `from`, with the probes
+// p0 of a (s = 0) and p1 of b (s = 1): returns max(best, the values found), and the value v
+// returned satisfies sup_{[a, b]} d(·, to) ≤ max(v, best) + tol (up to rounding). `pending` is
+// scratch storage.
+inline double hausdorff_explore_segment(
+    const graph_point& a, const graph_point& b, const hausdorff_probe& p_start,
+    const hausdorff_probe& p_end, const segment_index& to, double best, double tol,
+    std::vector<std::pair<hausdorff_probe, hausdorff_probe>>& pending) {
+  const double length = max_metric(a, b);
+  hausdorff_probe last = p_end;
+  last.s = 1.0;
+  pending.clear();
+  pending.emplace_back(p_start, last);
+  while (!pending.empty()) {
+    const auto [p0, p1] = pending.back();
+    pending.pop_back();
+    if ((p0.d + p1.d + (p1.s - p0.s) * length) / 2.0 <= best + tol ||
+        std::max(p0.d, to.distance_to_segment(p1.p, p0.j)) <= best + tol ||
+        std::max(p1.d, to.distance_to_segment(p0.p, p1.j)) <= best + tol) {
+      continue;
+    }
+    const double s = 0.5 * (p0.s + p1.s);
+    if (!(s > p0.s && s < p1.s)) {
+      continue;  // the sub-segment is one rounding unit long: nothing left to split
+    }
+    const graph_point p = point_on_segment(a, b, s);
+    const auto [d, j] = to.nearest(p, p0.j);
+    best = std::max(best, d);
+    const hausdorff_probe mid{s, p, d, j};
+    pending.emplace_back(mid, p1);
+    pending.emplace_back(p0, mid);
+  }
+  return best;
+}
+
+// The order in which hausdorff_branch_and_bound visits segments: decreasing Lipschitz bound,
+// ties by direction then segment (a total order: streaming_hausdorff visits the segments it
+// keeps in the same order).
+struct hausdorff_candidate {
+  double bound;
+  std::size_t direction;
+  std::size_t segment;
+  friend bool operator<(const hausdorff_candidate& u, const hausdorff_candidate& v) {
+    if (u.bound != v.bound) return u.bound > v.bound;
+    if (u.direction != v.direction) return u.direction < v.direction;
+    return u.segment < v.segment;
+  }
+};
+
 // sup over the points p of every `from` graph of d(p, its `to` graph), or `lower` if larger, to
 // within tol: returns a value v ≥ lower, attained (or lower), with v ≤ max(lower, sup) ≤ v + tol
 // up to rounding.
@@ -269,68 +340,33 @@ double hausdorff_branch_and_bound(const std::array<hausdorff_direction, Directio
   double best = lower;
   std::array<std::vector<hausdorff_probe>, Directions> vertices;
   for (std::size_t k = 0; k < Directions; ++k) {
-    const graph& from = *directions[k].from;
-    vertices[k].resize(from.size());
-    std::size_t hint = 0;
-    for (std::size_t i = 0; i < from.size(); ++i) {
-      const auto [d, j] = directions[k].to->nearest(from[i], hint);
-      vertices[k][i] = {0.0, from[i], d, j};
-      hint = j;
-      best = std::max(best, d);
-    }
+    best = std::max(best,
+                    hausdorff_vertex_probes(*directions[k].from, *directions[k].to, vertices[k]));
   }
 
-  struct candidate {
-    double bound;
-    std::size_t direction;
-    std::size_t segment;
-  };
-  std::vector<candidate> candidates;
+  std::vector<hausdorff_candidate> candidates;
   for (std::size_t k = 0; k < Directions; ++k) {
     const graph& from = *directions[k].from;
     for (std::size_t i = 0; i + 1 < from.size(); ++i) {
       const double bound =
-          (vertices[k][i].d + vertices[k][i + 1].d + max_metric(from[i], from[i + 1])) / 2.0;
+          hausdorff_segment_bound(from[i], from[i + 1], vertices[k][i].d, vertices[k][i + 1].d);
       if (bound > best + tol) {
         candidates.push_back({bound, k, i});
       }
     }
   }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const candidate& u, const candidate& v) { return u.bound > v.bound; });
+  std::sort(candidates.begin(), candidates.end());
 
   std::vector<std::pair<hausdorff_probe, hausdorff_probe>> pending;
-  for (const candidate& c : candidates) {
+  for (const hausdorff_candidate& c : candidates) {
     if (c.bound <= best + tol) {
       break;  // the rest are bounded lower still
     }
     const graph& from = *directions[c.direction].from;
-    const segment_index& to = *directions[c.direction].to;
-    const graph_point& a = from[c.segment];
-    const graph_point& b = from[c.segment + 1];
-    const double length = max_metric(a, b);
-    hausdorff_probe last = vertices[c.direction][c.segment + 1];
-    last.s = 1.0;
-    pending.emplace_back(vertices[c.direction][c.segment], last);
-    while (!pending.empty()) {
-      const auto [p0, p1] = pending.back();
-      pending.pop_back();
-      if ((p0.d + p1.d + (p1.s - p0.s) * length) / 2.0 <= best + tol ||
-          std::max(p0.d, to.distance_to_segment(p1.p, p0.j)) <= best + tol ||
-          std::max(p1.d, to.distance_to_segment(p0.p, p1.j)) <= best + tol) {
-        continue;
-      }
-      const double s = 0.5 * (p0.s + p1.s);
-      if (!(s > p0.s && s < p1.s)) {
-        continue;  // the sub-segment is one rounding unit long: nothing left to split
-      }
-      const graph_point p = point_on_segment(a, b, s);
-      const auto [d, j] = to.nearest(p, p0.j);
-      best = std::max(best, d);
-      const hausdorff_probe mid{s, p, d, j};
-      pending.emplace_back(mid, p1);
-      pending.emplace_back(p0, mid);
-    }
+    best = hausdorff_explore_segment(from[c.segment], from[c.segment + 1],
+                                     vertices[c.direction][c.segment],
+                                     vertices[c.direction][c.segment + 1],
+                                     *directions[c.direction].to, best, tol, pending);
   }
   return best;
 }

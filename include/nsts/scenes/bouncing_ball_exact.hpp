@@ -3,6 +3,7 @@
 /// Exact solution of the bouncing ball, Example 1 of Acary (2012), eq. (9).
 
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "nsts/core/errors.hpp"
@@ -45,11 +46,17 @@ class bouncing_ball_exact {
   /// Ratio of the shortest flight listed to max(t, τ₁).
   static constexpr double negligible_flight = linear_oscillator_exact::negligible_flight;
 
+  /// Default bound on the impacts listed on [0, T] (linear_oscillator_exact's **Memory**: with
+  /// ρ = 1 the ball bounces forever, every 2|v|/|f|).
+  static constexpr std::size_t default_max_impacts = linear_oscillator_exact::default_max_impacts;
+
   /// Computes the solution on [0, T].
   /// @throws nsts::invalid_argument naming the parameter unless f < 0, ρ ∈ [0, 1], q₀ ≥ 0,
-  ///         T > 0, all finite (v₀ finite).
-  bouncing_ball_exact(const bouncing_ball_parameters& parameters, double T)
-      : parameters_(parameters), motion_(as_oscillator(parameters), T) {}
+  ///         T > 0, all finite (v₀ finite); naming the initial energy v₀² − 2 f q₀ when it
+  ///         overflows; naming T when the ball has more than `max_impacts` impacts on [0, T].
+  bouncing_ball_exact(const bouncing_ball_parameters& parameters, double T,
+                      std::size_t max_impacts = default_max_impacts)
+      : parameters_(parameters), motion_(as_oscillator(parameters), T, max_impacts) {}
 
   /// Height q(t), continuous, for t ∈ [0, T] (see linear_oscillator_exact::q).
   /// @throws nsts::invalid_argument for t outside [0, T].

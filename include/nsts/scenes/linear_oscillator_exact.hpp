@@ -351,18 +351,31 @@ class free_motion {
 /// case c = k = 0 keeps q ≥ 0 exactly). Cost: O(number of impacts) to build (about
 /// log(1e-15)/log ρ impacts before an accumulation), O(log(number of impacts)) per evaluation
 /// (binary search over the flights).
+///
+/// Memory: every flight is kept (56 bytes an impact). Impacts that never accumulate (ρ = 1, no
+/// load, the oscillator's rebounds) number about T / (a flight's duration): the constructor
+/// stops with an error past `max_impacts` impacts on [0, T] (10⁶ by default, about 60 MB)
+/// instead of filling the memory.
 class linear_oscillator_exact {
  public:
   /// Ratio of the shortest flight listed to max(t, τ₁) (see the class comment).
   static constexpr double negligible_flight = 1e-15;
+  /// Default bound on the impacts listed on [0, T] (see **Memory**).
+  static constexpr std::size_t default_max_impacts = 1000000;
 
   /// Computes the solution on [0, T].
   /// @throws nsts::invalid_argument naming the parameter unless m > 0, c ≥ 0, k ≥ 0, ρ ∈ [0, 1],
-  ///         q₀ ≥ 0, T > 0, all finite (f and v₀ finite).
-  linear_oscillator_exact(const linear_oscillator_parameters& parameters, double T)
+  ///         q₀ ≥ 0, T > 0, all finite (f and v₀ finite); naming the derived quantity and the
+  ///         parameters when one the closed forms use overflows (k/m, c/m, f/m, f/k, the
+  ///         discriminant (c² − 4mk)/(4m²), the initial acceleration and energy: e.g. m = 1e-300,
+  ///         k = 1e300 gives k/m = inf) or a positive c/m or k/m underflows to 0; naming T when
+  ///         the solution has more than `max_impacts` impacts on [0, T].
+  linear_oscillator_exact(const linear_oscillator_parameters& parameters, double T,
+                          std::size_t max_impacts = default_max_impacts)
       : parameters_(validated(parameters, T)),
         T_(T),
         t_slack_(1e-12 * std::max(1.0, T)),
+        max_impacts_(max_impacts),
         motion_(parameters.m, parameters.c, parameters.k, parameters.f) {
     simulate();
   }
@@ -428,6 +441,39 @@ class linear_oscillator_exact {
     require(p.q0 >= 0.0 && std::isfinite(p.q0), "q0", p.q0, "must be finite and >= 0");
     require(std::isfinite(p.v0), "v0", p.v0, "must be finite");
     nsts::detail::require_positive("T", T);
+    // The quantities the closed forms are built from (free_motion, landing): an overflow would
+    // surface as a NaN in q(t) far from its cause, so each is checked here, by name.
+    const std::string given = " (m = " + nsts::detail::format_value(p.m) +
+                              ", c = " + nsts::detail::format_value(p.c) +
+                              ", k = " + nsts::detail::format_value(p.k) +
+                              ", f = " + nsts::detail::format_value(p.f) +
+                              ", q0 = " + nsts::detail::format_value(p.q0) +
+                              ", v0 = " + nsts::detail::format_value(p.v0) + ")";
+    const auto derived = [&given](const char* name, double value, const char* what) {
+      if (!std::isfinite(value)) {
+        require(false, name, value, ("must be finite: " + std::string(what) + " overflows" + given)
+                                        .c_str());
+      }
+    };
+    const auto rate = [&given, &derived](const char* name, double coefficient, double value,
+                                         const char* what) {
+      derived(name, value, what);
+      if (coefficient > 0.0 && value == 0.0) {
+        require(false, name, value, ("must be > 0: " + std::string(what) + " underflows" + given)
+                                        .c_str());
+      }
+    };
+    rate("c/m", p.c, p.c / p.m, "the damping rate c/m");
+    rate("k/m", p.k, p.k / p.m, "the natural frequency sqrt(k/m)");
+    derived("f/m", p.f / p.m, "the load's acceleration f/m");
+    if (p.k > 0.0) derived("f/k", p.f / p.k, "the equilibrium position f/k");
+    derived("(c^2 - 4mk)/(4m^2)", (p.c * p.c - 4.0 * p.m * p.k) / (4.0 * p.m * p.m),
+            "the discriminant (c^2 - 4mk)/(4m^2)");
+    derived("(f - c v0 - k q0)/m", (p.f - p.c * p.v0 - p.k * p.q0) / p.m,
+            "the initial acceleration (f - c v0 - k q0)/m");
+    derived("v0^2 + (k/m) q0^2 - 2 (f/m) q0",
+            p.v0 * p.v0 + (p.k / p.m) * p.q0 * p.q0 - 2.0 * (p.f / p.m) * p.q0,
+            "the initial energy per unit mass v0^2 + (k/m) q0^2 - 2 (f/m) q0");
     return p;
   }
 
@@ -480,11 +526,21 @@ class linear_oscillator_exact {
       const double v_land = std::min(motion_.at(q, v, tau).v, 0.0);
       clock.add(tau);
       const double end = std::min(clock.value(), T_);
+      if (impacts_.size() >= max_impacts_) too_many_impacts(end);
       push(now, {q, v, end - now, v_land, false});
       impacts_.push_back(end);
       q = 0.0;
       v = -rho * v_land;
     }
+  }
+
+  [[noreturn]] void too_many_impacts(double t) const {
+    throw nsts::invalid_argument(
+        "T = " + nsts::detail::format_value(T_) + ": the solution has more than " +
+        std::to_string(max_impacts_) + " impacts on [0, T] (impact " +
+        std::to_string(max_impacts_ + 1) + " at t = " + nsts::detail::format_value(t) +
+        "), more than max_impacts = " + std::to_string(max_impacts_) +
+        " (each flight is kept in memory): shorten T");
   }
 
   void push(double start, const segment& s) {
@@ -522,6 +578,7 @@ class linear_oscillator_exact {
   linear_oscillator_parameters parameters_;
   double T_;
   double t_slack_;
+  std::size_t max_impacts_;
   detail::free_motion motion_;
   std::vector<double> starts_;  // start time of each segment, increasing, starts_[0] = 0
   std::vector<segment> segments_;

@@ -778,18 +778,13 @@ class event_driven {
 /// Returns the status of the call that stopped the run (x then holds the last consistent state
 /// and `res.t` its time: for event_accumulation, the event that tripped the guard), `steps` =
 /// CVODE's steps, `work` the summed work.
-/// Throws nsts::invalid_argument for h_out ≤ 0 or T < t₀ (naming them).
+/// Throws nsts::invalid_argument for h_out ≤ 0 or T < t₀ (naming them), or an output grid of
+/// more than max_constant_steps points (constant_step_count), before any step.
 template <class Stepper, class State, class Observer = null_observer>
 integrate_result integrate_event_driven(Stepper& stepper, State& x, double T, double h_out,
                                         Observer&& observer = {}) {
-  detail::require_positive("h_out", h_out);
-  detail::require(std::isfinite(T) && T >= x.t, "T", T, "must be finite and >= the initial time");
   const double t0 = x.t;
-  const double span = T - t0;
-  const double ratio = span / h_out;
-  const long n = span <= 0.0 ? 0
-                             : static_cast<long>(std::ceil(
-                                   ratio * (1.0 - 8 * std::numeric_limits<double>::epsilon())));
+  const long n = constant_step_count(t0, T, h_out, "h_out");
   integrate_result res;
   res.t = t0;
   stepper.set_stop_time(T);

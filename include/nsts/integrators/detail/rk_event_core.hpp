@@ -320,11 +320,15 @@ class rk_event_stepper {
     require(std::isfinite(x.t), "t", x.t, "must be finite");
   }
 
-  // C h^(p+1), the window width's h-dependent part: a pow per step was a fifth of a 1-DOF RK
-  // step, so it is kept for the last h.
+  // min(C h^(p+1), h), the window width's h-dependent part: a pow per step was a fifth of a
+  // 1-DOF RK step, so it is kept for the last h. Capped at h (rk_moreau_parameters::C): a
+  // window never reaches past its step (the event is located inside the rest of the step,
+  // and crossed by a Moreau step over that rest at most), and the closing rule's tolerances,
+  // which scale with the window, stay those of a window the step holds (C = 1e20 made them
+  // so wide that the ball, 1 above the ground, was closed onto it at t = 0).
   double window_base(double h) {
     if (!(h == wbase_h_)) {
-      wbase_ = p_.C * std::pow(h, order_ + 1);
+      wbase_ = std::min(p_.C * std::pow(h, order_ + 1), h);
       wbase_h_ = h;
     }
     return wbase_;

@@ -7,9 +7,10 @@
 
 namespace nsts {
 
-/// Parameters of Algorithm 1 (SPEC §6). With `w = max(C hᵖ⁺¹, window_min_factor·ε·max(1, |t|))`
-/// the critical window length (h the step passed to step(), p the tableau's order, ε the
-/// machine epsilon), the closing rule for a contact α at a state (q, v) is
+/// Parameters of Algorithm 1 (SPEC §6). With
+/// `w = max(min(C hᵖ⁺¹, h), window_min_factor·ε·max(1, |t|))` the critical window length (h the
+/// step passed to step(), p the tableau's order, ε the machine epsilon), the closing rule for a
+/// contact α at a state (q, v) is
 ///
 ///     g^α ≤ ε_g^α,  |U^α| ≤ ε_U^α,  λ^α > ε_λ^α  (the acceleration-level LCP (63) keeps it),
 ///     ε_U^α = closing_velocity_factor · w · |a^α| + 64ε·max(1, ‖v‖∞),
@@ -26,6 +27,14 @@ struct rk_moreau_parameters {
   /// C > 0: the critical window has length ≤ C hᵖ⁺¹ (the paper's user constant). Smaller C
   /// shrinks the windows' error O(C hᵖ⁺¹) at no cost in RK steps (the secant location
   /// converges superlinearly).
+  ///
+  /// A window is capped at the step: w ≤ h, and a window never reaches past what is left of
+  /// its step. With C hᵖ⁺¹ ≥ h (C ≥ h⁻ᵖ, e.g. C = 1e20) no event is located: a step whose
+  /// trial RK step shows an event is replaced by one Moreau step over the whole of it
+  /// (θ = window_theta; counted in critical_windows), and the closing rule's tolerances are
+  /// those of a window of length h. That is a valid Moreau–Jean step, but of order 1: the run
+  /// keeps the tableau's order on its smooth phases only, and its error is O(h) (Moreau–Jean's)
+  /// wherever events are. The examples say so on stderr when they are given such a C.
   double C = 1.0;
   /// > 0: lower bound on the window, window_min_factor·ε·max(1, |t|) (below it the event time
   /// is not representable to better than a few ulps of t).
