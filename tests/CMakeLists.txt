@@ -1,10 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# nsts_add_test(<name> LABEL <label> SOURCES <files...>): one GoogleTest executable, its cases
-# discovered into CTest with the label given.
+# nsts_add_test(<name> LABEL <label> [UNITY_BATCH <n>] SOURCES <files...>): one GoogleTest
+# executable, its cases discovered into CTest with the label given. With UNITY_BATCH its sources
+# are compiled n at a time as one translation unit (a CMake unity build, in the order listed):
+# the Eigen and GoogleTest code they share is parsed, instantiated and optimized once per batch
+# instead of once per file, which is most of a test file's compile time (measured in the
+# README's development section). -DNSTS_UNITY_TESTS=OFF compiles every file on its own (to
+# check that each one includes what it uses).
+option(NSTS_UNITY_TESTS "Compile the test files of one executable in batches (unity build)" ON)
 function(nsts_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT;UNITY_BATCH" "SOURCES" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -14,6 +20,10 @@ function(nsts_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE nsts::nsts GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  if(ARG_UNITY_BATCH AND NSTS_UNITY_TESTS)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON
+                                             UNITY_BUILD_BATCH_SIZE ${ARG_UNITY_BATCH})
+  endif()
   nsts_strict_target(${name})
   gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
                        DISCOVERY_TIMEOUT 60)

@@ -32,7 +32,7 @@ using ball_stepper = adaptive_moreau<ball_model>;
 
 ball_model ball() { return nsts::scenes::make_bouncing_ball(); }  // f = −2, ρ = 1/2
 
-state<1> at(double t, double q, double v) { return state<1>{t, vector<1>(q), vector<1>(v)}; }
+using nsts_test::at;
 
 // ---- the controller (60) ---------------------------------------------------------------------
 

@@ -19,7 +19,7 @@ using nsts::step_status;
 using nsts::vector;
 using ball_stepper = nsts::adaptive_moreau<nsts::scenes::bouncing_ball_model>;
 
-state<1> at(double t, double q, double v) { return state<1>{t, vector<1>(q), vector<1>(v)}; }
+using nsts_test::at;
 
 adaptive_moreau_parameters tolerance(double tol) {
   adaptive_moreau_parameters p;

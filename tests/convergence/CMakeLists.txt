@@ -1,3 +1,4 @@
-nsts_add_test(convergence_moreau_order_test LABEL convergence SOURCES moreau_order_test.cpp)
-nsts_add_test(convergence_pendulum_wall_test LABEL convergence SOURCES pendulum_wall_test.cpp)
-nsts_add_test(convergence_rk_moreau_order_test LABEL convergence SOURCES rk_moreau_order_test.cpp)
+# One executable, each file its own translation unit (they define their scenes' constants
+# under the same names).
+nsts_add_test(convergence_test LABEL convergence
+              SOURCES rk_moreau_order_test.cpp moreau_order_test.cpp pendulum_wall_test.cpp)

@@ -20,8 +20,8 @@ Eigen::VectorXd vec2(double a, double b) {
   return v;
 }
 
-const double nan = std::numeric_limits<double>::quiet_NaN();
-const double inf = std::numeric_limits<double>::infinity();
+using nsts_test::nan;
+using nsts_test::inf;
 
 // Non-uniform grid t = {0, 1, 3}: weights h = {1, 2, 2} (the last repeats the last step).
 TEST(GridLpNorm, HandComputedOnNonUniformGrid) {

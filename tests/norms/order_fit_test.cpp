@@ -11,6 +11,7 @@
 
 namespace {
 
+using nsts_test::nan;
 using nsts_test::throws_naming;
 
 std::vector<double> halvings(int count) {
@@ -80,7 +81,6 @@ TEST(FitOrder, EqualErrorsGiveOrderZero) {
 }
 
 TEST(FitOrder, RejectsBadInput) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<double> h{0.1, 0.05, 0.025};
   const std::vector<double> e{1e-2, 5e-3, 2.5e-3};
   EXPECT_THROW(nsts::fit_order(h, {1.0}), nsts::invalid_argument);

@@ -1,2 +1,2 @@
-nsts_add_test(scenes_bouncing_ball_exact_test LABEL unit SOURCES bouncing_ball_exact_test.cpp)
-nsts_add_test(scenes_linear_oscillator_exact_test LABEL unit SOURCES linear_oscillator_exact_test.cpp)
+nsts_add_test(scenes_test LABEL unit UNITY_BATCH 2
+              SOURCES bouncing_ball_exact_test.cpp linear_oscillator_exact_test.cpp)

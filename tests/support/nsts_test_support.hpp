@@ -7,11 +7,20 @@
 #include <cstring>
 #include <limits>
 #include <nsts/core/errors.hpp>
+#include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
 #include <string>
 #include <vector>
 
 namespace nsts_test {
+
+inline constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double inf = std::numeric_limits<double>::infinity();
+
+/// The 1-DOF state (t, q, v).
+inline nsts::state<1> at(double t, double q, double v) {
+  return nsts::state<1>{t, nsts::vector<1>(q), nsts::vector<1>(v)};
+}
 
 /// Success when `f()` throws nsts::invalid_argument whose message contains `needle` (the
 /// parameter's name, and its value where the caller gives it).
