@@ -7,7 +7,7 @@
 
 namespace nsts {
 
-/// Parameters of Algorithm 1 (SPEC §6). With
+/// Parameters of Algorithm 1 (the paper's Section 5; docs/rk_moreau.md). With
 /// `w = max(min(C hᵖ⁺¹, h), window_min_factor·ε·max(1, |t|))` the critical window length (h the
 /// step passed to step(), p the tableau's order, ε the machine epsilon), the closing rule for a
 /// contact α at a state (q, v) is
