@@ -52,32 +52,42 @@ struct scalar_lcp {
       z.coeffRef(0) = -b / w;
     } else {  // W ≤ 0, or W so small that z would overflow: no finite solution
       z.coeffRef(0) = 0.0;
+      rep.status = lcp_status::no_solution;
     }
-    const lcp_residual_value r = residual(w, b, z.coeff(0));
-    rep.set_residual(r);
-    rep.status = lcp_classify(r, tolerance, lcp_status::no_solution);
+    // For n = 1 the componentwise measure never exceeds the data-relative one (its denominator
+    // |q| + |W| z is at least |q|), so the shared rule (lcp_residual_value::within) reduces to
+    // relative ≤ tolerance; the componentwise measure tells roundoff_limited from the failure.
+    rep.residual_scaled = residual(w, b, z.coeff(0));
+    rep.residual = relative_residual(w, b, z.coeff(0));
+    if (rep.status == lcp_status::solved && !(rep.residual <= tolerance)) {
+      rep.status = rep.residual_scaled <= tolerance ? lcp_status::roundoff_limited
+                                                    : lcp_status::no_solution;
+    }
     return rep;
   }
 
  private:
-  // lcp_residual(W, q, z) for n = 1, written out (the generic one is a loop over bounded
-  // vectors, not inlined: a fifth of a 1-DOF Moreau–Jean step). One division more than the
-  // componentwise measure alone for the data-relative one, no loop.
-  NSTS_INLINE static lcp_residual_value residual(double W, double q, double z) noexcept {
+  // lcp_residual(W, q, z).scaled and .relative for n = 1, written out (the generic one is a
+  // loop over bounded vectors, not inlined: a fifth of a 1-DOF Moreau–Jean step). Two plain
+  // functions returning a double each, not one returning lcp_residual_value: with the struct,
+  // the inlined 1-DOF Moreau–Jean step took 6.5 ns instead of 4.2 (docs/performance.md).
+  NSTS_INLINE static double residual(double W, double q, double z) noexcept {
     constexpr double inf = std::numeric_limits<double>::infinity();
-    lcp_residual_value v;
     const double w = W * z + q;
     const double r = std::abs(std::min(z, w));
-    if (!(std::abs(w) < inf) || !(r < inf)) {
-      v.absolute = v.scaled = v.relative = inf;
-      return v;
-    }
-    if (r == 0.0) return v;
-    v.absolute = r;
+    if (!(std::abs(w) < inf) || !(r < inf)) return inf;
+    if (r == 0.0) return 0.0;
     const double s = std::abs(q) + std::abs(W) * std::abs(z);
-    v.scaled = s > 0.0 ? r / s : inf;
-    v.relative = q != 0.0 ? r / std::abs(q) : r;
-    return v;
+    return s > 0.0 ? r / s : inf;
+  }
+  // lcp_residual(W, q, z).relative for n = 1: |min(z, w)| / |q| (|min(z, w)| when q = 0).
+  NSTS_INLINE static double relative_residual(double W, double q, double z) noexcept {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double w = W * z + q;
+    const double r = std::abs(std::min(z, w));
+    if (!(std::abs(w) < inf) || !(r < inf)) return inf;
+    if (r == 0.0) return 0.0;
+    return q != 0.0 ? r / std::abs(q) : r;
   }
 };
 
