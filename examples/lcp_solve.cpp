@@ -5,8 +5,9 @@
 //             [--omega W] FILE
 //
 // FILE: the dimension n (1 ... 100000), then the n x n matrix M row by row, then the n entries
-// of q, all whitespace-separated. Prints z (one value per line, %.17g) on standard output and
-// one status line (status, iterations or pivots, the residuals of z) on standard error. Without
+// of q, all whitespace-separated (the format of nsts/lcp/lcp_file.hpp, whose write_lcp saves a
+// problem for this program). Prints z (one value per line, %.17g) on standard output and one
+// status line (status, iterations or pivots, the residuals of z) on standard error. Without
 // --solver: the library's default for a run-time size (closed form for n = 1, Lemke
 // otherwise). --tol T in (0, 1) is the tolerance of the library's acceptance rule (the
 // data-relative and the componentwise natural-map residuals both within T, docs/lcp.md);
@@ -21,13 +22,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <system_error>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nsts/lcp/enumerative_lcp.hpp>
+#include <nsts/lcp/lcp_file.hpp>
 #include <nsts/lcp/lcp_problem.hpp>
 #include <nsts/lcp/block_pivoting_lcp.hpp>
 #include <nsts/lcp/lemke_lcp.hpp>
@@ -37,18 +37,9 @@
 
 namespace {
 
-std::string token_of(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 struct bad_input {
   std::string message;
 };
-
-// The largest dimension accepted: M is read and stored dense (n² numbers).
-constexpr double max_dimension = 100000;
 
 // A flag's value as a number: the whole text must be one (strtod: also "nan", "inf" and
 // overflow to inf, which the range checks below then reject). Throws bad_input naming the flag
@@ -87,53 +78,6 @@ int max_iter_of(const std::string& text) {
     throw bad_input{"--max-iter = " + text + ": must be " + range};
   }
   return static_cast<int>(x);
-}
-
-// Reads "n, M (row-major), q"; throws bad_input naming what is wrong.
-nsts::lcp_problem<> read_problem(std::istream& in, const std::string& file) {
-  std::vector<double> numbers;
-  std::string token;
-  std::size_t index = 0;
-  while (in >> token) {
-    std::istringstream ts(token);
-    double x = 0.0;
-    ts >> x;
-    if (!ts || !ts.eof() || !std::isfinite(x)) {
-      throw bad_input{file + ": entry " + std::to_string(index) + " is not a finite number: '" +
-                      token + "'"};
-    }
-    numbers.push_back(x);
-    ++index;
-  }
-  if (numbers.empty()) throw bad_input{file + ": empty: expected the dimension n first"};
-  const double nd = numbers[0];
-  if (nd < 1 || nd != std::floor(nd)) {
-    throw bad_input{file + ": the dimension n = " + token_of(nd) + " must be a positive integer"};
-  }
-  if (nd > max_dimension) {
-    throw bad_input{file + ": the dimension n = " + token_of(nd) + " is above the limit " +
-                    token_of(max_dimension) + " (M is stored dense, n*n numbers)"};
-  }
-  const auto n = static_cast<std::size_t>(nd);
-  const std::size_t got = numbers.size() - 1, want = n * n + n;
-  if (got != want) {
-    std::string what = file + ": n = " + std::to_string(n) + " needs " + std::to_string(want) +
-                       " numbers (n*n for M, n for q), got " + std::to_string(got);
-    if (got > n && (got - n) % n == 0 && (got - n) / n != n) {
-      what += " (as many as a non-square " + std::to_string((got - n) / n) + " x " +
-              std::to_string(n) + " matrix)";
-    }
-    throw bad_input{what};
-  }
-  nsts::lcp_problem<> p;
-  const auto ni = static_cast<Eigen::Index>(n);
-  p.M.resize(ni, ni);
-  p.q.resize(ni);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      p.M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = numbers[1 + i * n + j];
-  for (std::size_t i = 0; i < n; ++i) p.q(static_cast<Eigen::Index>(i)) = numbers[1 + n * n + i];
-  return p;
 }
 
 }  // namespace
@@ -191,9 +135,9 @@ int main(int argc, char** argv) {
   }
   nsts::lcp_problem<> problem;
   try {
-    problem = read_problem(in, file);
-  } catch (const bad_input& e) {
-    std::cerr << "lcp_solve: " << e.message << "\n";
+    problem = nsts::read_lcp(in, file);
+  } catch (const nsts::invalid_argument& e) {
+    std::cerr << "lcp_solve: " << e.what() << "\n";
     return 2;
   }
   if (solver.empty()) solver = problem.q.size() == 1 ? "scalar" : "lemke";

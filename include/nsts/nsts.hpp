@@ -25,6 +25,7 @@
 #include <nsts/lcp/block_pivoting_lcp.hpp>
 #include <nsts/lcp/enumerative_lcp.hpp>
 #include <nsts/lcp/lcp_backend.hpp>
+#include <nsts/lcp/lcp_file.hpp>
 #include <nsts/lcp/lcp_problem.hpp>
 #include <nsts/lcp/lcp_result.hpp>
 #include <nsts/lcp/lemke_lcp.hpp>

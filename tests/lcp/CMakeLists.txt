@@ -1,6 +1,6 @@
-nsts_add_test(lcp_test LABEL unit
-              SOURCES lcp_result_test.cpp scalar_lcp_test.cpp enumerative_lcp_test.cpp
-                      lcp_backend_test.cpp siconos_problems_test.cpp)
+nsts_add_test(lcp_test LABEL unit UNITY_BATCH 3
+              SOURCES lcp_result_test.cpp scalar_lcp_test.cpp lcp_file_test.cpp
+                      enumerative_lcp_test.cpp lcp_backend_test.cpp siconos_problems_test.cpp)
 # The Siconos collection is read at run time from the shared directory beside the clone (CI has
 # it; a user's clone may not: those tests are skipped then). Nothing is copied into the repo.
 target_compile_definitions(lcp_test

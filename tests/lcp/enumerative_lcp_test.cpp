@@ -14,6 +14,7 @@
 #include <random>
 
 #include "lcp_test_support.hpp"
+#include "nsts_test_support.hpp"
 #include "nsts/core/types.hpp"
 
 namespace {
@@ -21,7 +22,7 @@ namespace {
 using nsts::lcp_status;
 using nsts_test::solves_lcp;
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+using nsts_test::nan;
 
 // [[4, 1, 0], [1, 4, 1], [0, 1, 4]], q = (−4, 1, −4): z = (1, 0, 1), w = (0, 3, 0).
 Eigen::Matrix3d tridiagonal() {

@@ -11,13 +11,15 @@
 #include <set>
 #include <string>
 
+#include "nsts_test_support.hpp"
+
 namespace {
 
 using nsts::lcp_residual;
 using nsts::lcp_status;
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double inf = std::numeric_limits<double>::infinity();
+using nsts_test::nan;
+using nsts_test::inf;
 
 TEST(LcpStatus, EveryStatusHasItsName) {
   EXPECT_STREQ(nsts::to_string(lcp_status::solved), "solved");

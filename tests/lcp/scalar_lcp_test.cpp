@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "lcp_test_support.hpp"
+#include "nsts_test_support.hpp"
 #include "nsts/core/types.hpp"
 
 namespace {
@@ -19,8 +20,8 @@ using nsts::lcp_status;
 using nsts_test::solves_lcp;
 using mat1 = Eigen::Matrix<double, 1, 1>;
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double inf = std::numeric_limits<double>::infinity();
+using nsts_test::nan;
+using nsts_test::inf;
 
 nsts::lcp_report solve1(double W, double q, Eigen::VectorXd& z) {
   return nsts::scalar_lcp{}.solve(mat1(W), mat1(q), z);
