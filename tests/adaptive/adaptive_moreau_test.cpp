@@ -250,6 +250,22 @@ TEST(AdaptiveMoreau, GuardDoesNotPenaliseExistingPenetration) {
   EXPECT_NEAR(st.impulse()(0), 0.2, 1e-14);
 }
 
+TEST(AdaptiveMoreau, PenetratedStartMovingInDeepensByAtMostAtol) {
+  // Moving in from 0.01 below the ground: the first accepted step applies the impact law at
+  // its first half-step and adds at most atol of penetration (the guard shrinks it until it
+  // does); the existing penetration is kept, as by Moreau–Jean (README, "Starting penetrated").
+  adaptive_moreau_parameters p;
+  p.atol = 1e-4;
+  p.rtol = 1e-4;
+  ball_stepper st(ball(), p);
+  state<1> x = at(0.0, -0.01, -1.0);
+  const auto r = st.advance(x, 1e-3);
+  ASSERT_TRUE(r.ok()) << nsts::to_string(r.status);
+  EXPECT_GT(st.last_rejections(), 0);
+  EXPECT_GE(x.q(0), -0.01 - p.atol);
+  EXPECT_NEAR(x.v(0), 0.5, 2.0 * x.t + 1e-12);  // −ρ v0, then at most x.t of flight under f = −2
+}
+
 // ---- h_min and the rejection cap -------------------------------------------------------------
 
 TEST(AdaptiveMoreau, RetryBelowHMinEndsWithStepTooSmall) {

@@ -47,6 +47,21 @@ TEST(MoreauJeanProjected, GapNeverNegativeOnTheAcademicScenes) {
   }
 }
 
+// A run that starts penetrated (include/nsts/integrators/README.md, "Starting penetrated"):
+// the first step projects onto g ≥ 0; the velocity is Moreau–Jean's (v1 = −ρ v0 moving in).
+TEST(MoreauJeanProjected, PenetratedStartIsProjectedOnTheFirstStep) {
+  const double h = 1e-3, q0 = -0.01;
+  using ball = nsts::scenes::bouncing_ball_model;
+  for (const double v0 : {0.0, -1.0}) {
+    SCOPED_TRACE(v0);
+    nsts::moreau_jean_projected<ball> st(nsts::scenes::make_bouncing_ball());
+    state<1> x{0.0, vector<1>(q0), vector<1>(v0)};
+    ASSERT_TRUE(st.step(x, h).ok());
+    EXPECT_EQ(x.q(0), 0.0);
+    EXPECT_EQ(x.v(0), v0 == 0.0 ? 0.0 : 0.5);
+  }
+}
+
 TEST(MoreauJeanProjected, StepEqualsPlainStepThenKineticProjection) {
   // One step from the same state: same v; q = q̃ + M⁻¹Gτ with τ from 0 ≤ g ⊥ τ ≥ 0, which for
   // one contact g = q is q = max(q̃, 0). γ = 0: the contact is not forecast, the step

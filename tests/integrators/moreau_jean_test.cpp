@@ -157,6 +157,43 @@ struct failing_backend {
   }
 };
 
+// A run that starts penetrated (include/nsts/integrators/README.md, "Starting penetrated"):
+// Moreau–Jean acts at the velocity level only (16)–(18). At rest the penetration is kept
+// exactly (an impulse h|f| per step holds the ball where it is); moving in, the first step
+// applies the impact law (v1 = −ρ v0) and deepens the penetration by h(v0 + v1)/2 (θ = 1/2);
+// the ball then flies off and lands as from any flight.
+TEST(MoreauJean, PenetratedStartIsKeptAtRestAndDeepenedByOneStepMovingIn) {
+  const double h = 1e-3, q0 = -0.01;
+  using ball = nsts::scenes::bouncing_ball_model;
+  {
+    nsts::moreau_jean<ball> st(nsts::scenes::make_bouncing_ball());
+    state<1> x{0.0, vector<1>(q0), vector<1>(0.0)};
+    const auto res = nsts::integrate_const(st, x, 1.0, h);
+    ASSERT_TRUE(res.ok()) << nsts::to_string(res.status);
+    EXPECT_EQ(x.q(0), q0);
+    EXPECT_EQ(x.v(0), 0.0);
+    EXPECT_DOUBLE_EQ(st.impulse()(0), 2.0 * h);
+  }
+  {
+    nsts::moreau_jean<ball> st(nsts::scenes::make_bouncing_ball());
+    state<1> x{0.0, vector<1>(q0), vector<1>(-1.0)};
+    ASSERT_TRUE(st.step(x, h).ok());
+    EXPECT_EQ(x.v(0), 0.5);
+    const double q1 = q0 + h * (-1.0 + 0.5) / 2;
+    EXPECT_DOUBLE_EQ(x.q(0), q1);
+    double q_min = x.q(0);
+    const auto res = nsts::integrate_const(st, x, 2.0, h, [&](const state<1>& y) {
+      q_min = std::min(q_min, y.q(0));
+    });
+    ASSERT_TRUE(res.ok()) << nsts::to_string(res.status);
+    EXPECT_EQ(q_min, q1);
+    // At rest after the flights (to round-off: v = −4e-19), within the penetration bound
+    // h·V + h²|f| of a landing at V ≤ 0.5 (README, "Penetration").
+    EXPECT_LE(std::abs(x.v(0)), 1e-15);
+    EXPECT_LE(std::abs(x.q(0)), h * 0.5 + h * h * 2.0);
+  }
+}
+
 TEST(MoreauJean, OverflowingResultIsReportedNotThrown) {
   // Finite input whose result overflows: a numerical failure (status non_finite), not bad
   // input; the state is left as it was. The ball's force does not read t, so t's finiteness

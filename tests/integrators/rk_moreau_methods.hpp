@@ -186,8 +186,48 @@ TYPED_TEST_P(RkMoreauMethod, CountersAddUpOverARun) {
   EXPECT_GE(sum.force_evaluations, sum.rk_steps);
 }
 
+// A run that starts penetrated (include/nsts/integrators/README.md, "Starting penetrated"):
+// at rest, the contact closes on the first step and is projected onto g = 0; moving in, the
+// impact law applies at t0 and the ball flies off from where it is, never deeper, and comes
+// to rest on g = 0. (Explicit Euler has no rest: its BallComesToRest is skipped too.)
+TYPED_TEST_P(RkMoreauMethod, PenetratedStartIsProjectedAtRestAndBouncesOffMovingIn) {
+  if constexpr (TypeParam::can_rest) {
+    const double h = 1e-3, q0 = -0.01;
+    {
+      typename TypeParam::template stepper<ball_model> st(nsts::scenes::make_bouncing_ball());
+      state<1> x{0.0, vector<1>(q0), vector<1>(0.0)};
+      ASSERT_TRUE(st.step(x, h).ok());
+      EXPECT_TRUE(st.closed_contacts()(0));
+      EXPECT_EQ(x.q(0), 0.0);
+      EXPECT_EQ(x.v(0), 0.0);
+      const auto res = nsts::integrate_const(st, x, 1.0, h);
+      ASSERT_TRUE(res.ok()) << nsts::to_string(res.status);
+      EXPECT_EQ(x.q(0), 0.0);
+      EXPECT_EQ(x.v(0), 0.0);
+    }
+    {
+      typename TypeParam::template stepper<ball_model> st(nsts::scenes::make_bouncing_ball());
+      state<1> x{0.0, vector<1>(q0), vector<1>(-1.0)};
+      ASSERT_TRUE(st.step(x, h).ok());
+      // v = −ρ v0 at t0, then flight under f = −2 for (at most) the step.
+      EXPECT_LE(x.v(0), 0.5);
+      EXPECT_GE(x.v(0), 0.5 - 2.0 * h - 1e-12);
+      EXPECT_GT(x.q(0), q0);
+      double q_min = x.q(0);
+      const auto res = nsts::integrate_const(st, x, 2.0, h, [&](const state<1>& y) {
+        q_min = std::min(q_min, y.q(0));
+      });
+      ASSERT_TRUE(res.ok()) << nsts::to_string(res.status);
+      EXPECT_GE(q_min, q0);
+      EXPECT_EQ(x.q(0), 0.0);
+      EXPECT_EQ(x.v(0), 0.0);
+    }
+  }
+}
+
 REGISTER_TYPED_TEST_SUITE_P(RkMoreauMethod, FreeStepIsTheRkStepOfTheLinearOde,
                             BallComesToRestWithLambdaTwo, LoadedOscillatorComesToRestWithLambdaOne,
-                            DetachmentAtHalfPiUnderMinusCosLoad, CountersAddUpOverARun);
+                            DetachmentAtHalfPiUnderMinusCosLoad, CountersAddUpOverARun,
+                            PenetratedStartIsProjectedAtRestAndBouncesOffMovingIn);
 
 }  // namespace

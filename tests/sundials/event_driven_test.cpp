@@ -142,6 +142,30 @@ TEST(EventDriven, StartingAtRestClosesTheContact) {
   EXPECT_TRUE(s.impact_times().empty());
 }
 
+// A run that starts penetrated (include/nsts/integrators/README.md, "Starting penetrated"):
+// at rest the contact closes and is projected onto g = 0; moving in, the impact is at t0 and
+// the flight starts from the penetrated position (no projection).
+TEST(EventDriven, PenetratedStartIsProjectedAtRestAndBouncesOffMovingIn) {
+  {
+    event_driven<ball_model> s(ball());
+    state<1> x = at(0.0, -0.01, 0.0);
+    ASSERT_TRUE(nsts::integrate_event_driven(s, x, 1.0, 0.5).ok());
+    EXPECT_TRUE(s.closed_contacts()(0));
+    EXPECT_EQ(x.q(0), 0.0);
+    EXPECT_EQ(x.v(0), 0.0);
+  }
+  {
+    event_driven<ball_model> s(ball());
+    state<1> x = at(0.0, -0.01, -1.0);
+    ASSERT_TRUE(s.advance_to(x, 0.1).ok());
+    ASSERT_FALSE(s.impact_times().empty());
+    EXPECT_EQ(s.impact_times()[0], 0.0);
+    // Flight from (−0.01, 0.5) under f = −2 for 0.1: no projection.
+    EXPECT_NEAR(x.q(0), -0.01 + 0.05 - 0.01, 1e-7);
+    EXPECT_NEAR(x.v(0), 0.5 - 0.2, 1e-7);
+  }
+}
+
 TEST(EventDriven, PlasticImpactClosesAtOnce) {
   event_driven<ball_model> s(ball(0.0));
   state<1> x = at(0.0, 1.0, 0.0);
