@@ -26,6 +26,7 @@ option(NSTS_BUILD_BENCHMARKS "Build the nsts benchmarks" ${NSTS_IS_TOP_LEVEL})
 option(NSTS_WARNINGS_AS_ERRORS "Treat warnings as errors on nsts's own targets" OFF)
 option(NSTS_SANITIZE "Build nsts's own targets with AddressSanitizer + UBSan" OFF)
 option(NSTS_INSTALL "Generate the install target" ON)
+option(NSTS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang: the fuzz preset)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GNUInstallDirs)
@@ -117,7 +118,7 @@ if(NSTS_INSTALL)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/nsts)
 endif()
 
-if(NSTS_BUILD_TESTS OR NSTS_BUILD_EXAMPLES OR NSTS_BUILD_BENCHMARKS)
+if(NSTS_BUILD_TESTS OR NSTS_BUILD_EXAMPLES OR NSTS_BUILD_BENCHMARKS OR NSTS_BUILD_FUZZERS)
   include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/nstsWarnings.cmake")
   # Examples and benchmark smoke runs are CTest tests too, so testing is enabled for any of the
   # three, not only for the test suite.
@@ -162,6 +163,9 @@ endif()
 
 if(NSTS_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(NSTS_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(NSTS_BUILD_EXAMPLES)
   add_subdirectory(examples)
