@@ -14,12 +14,11 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 set(NSTS_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz target fuzzes in its CTest test")
 set(NSTS_FUZZ_SEED 1 CACHE STRING "libFuzzer's -seed for the CTest runs (fixed: reproducible)")
-if(NOT NSTS_FUZZ_SECONDS MATCHES "^[1-9][0-9]*$")
-  message(FATAL_ERROR "NSTS_FUZZ_SECONDS = ${NSTS_FUZZ_SECONDS}: must be a positive integer")
-endif()
-if(NOT NSTS_FUZZ_SEED MATCHES "^[1-9][0-9]*$")
-  message(FATAL_ERROR "NSTS_FUZZ_SEED = ${NSTS_FUZZ_SEED}: must be a positive integer")
-endif()
+foreach(_var NSTS_FUZZ_SECONDS NSTS_FUZZ_SEED)
+  if(NOT ${_var} MATCHES "^[1-9][0-9]*$")
+    message(FATAL_ERROR "${_var} = ${${_var}}: must be a positive integer")
+  endif()
+endforeach()
 
 # The backends' target reads at most 1 + 2 + 72·9 bytes (n = 8, raw entries, a warm start):
 # its inputs are capped at 512 bytes, and used at full length from the start (libFuzzer would
