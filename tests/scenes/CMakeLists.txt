@@ -1,2 +1,4 @@
-nsts_add_test(scenes_test LABEL unit UNITY_BATCH 2
-              SOURCES bouncing_ball_exact_test.cpp linear_oscillator_exact_test.cpp)
+nsts_add_test(scenes_test LABEL unit UNITY_BATCH 3
+              SOURCES bouncing_ball_exact_test.cpp linear_oscillator_exact_test.cpp
+                      ball_column_test.cpp rocking_block_test.cpp
+                      double_pendulum_wall_test.cpp)
