@@ -16,7 +16,6 @@
 /// this format with 17 significant digits, so read_lcp(write_lcp(p)) == p bit for bit.
 
 #include <cmath>
-#include <cstdio>
 #include <istream>
 #include <ostream>
 #include <sstream>
@@ -31,16 +30,6 @@ namespace nsts {
 /// The largest dimension read_lcp accepts: M is read and stored dense (n² numbers, 80 GB at
 /// the limit).
 inline constexpr long lcp_file_max_dimension = 100000;
-
-namespace detail {
-
-inline std::string lcp_file_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
-}  // namespace detail
 
 /// Reads one problem in the format above from `in`. `source` names the input in messages
 /// (a file name). Throws nsts::invalid_argument naming the source and what is wrong: an entry
@@ -65,11 +54,11 @@ inline lcp_problem<> read_lcp(std::istream& in, const std::string& source) {
   if (numbers.empty()) throw invalid_argument(source + ": empty: expected the dimension n first");
   const double nd = numbers[0];
   if (nd < 1 || nd != std::floor(nd)) {
-    throw invalid_argument(source + ": the dimension n = " + detail::lcp_file_number(nd) +
+    throw invalid_argument(source + ": the dimension n = " + detail::format_value(nd) +
                            " must be a positive integer");
   }
   if (nd > static_cast<double>(lcp_file_max_dimension)) {
-    throw invalid_argument(source + ": the dimension n = " + detail::lcp_file_number(nd) +
+    throw invalid_argument(source + ": the dimension n = " + detail::format_value(nd) +
                            " is above the limit " + std::to_string(lcp_file_max_dimension) +
                            " (M is stored dense, n*n numbers)");
   }
@@ -96,7 +85,7 @@ inline lcp_problem<> read_lcp(std::istream& in, const std::string& source) {
   return p;
 }
 
-/// Writes `p` in the format above (n, then M one row per line, then q on one line; %.17g).
+/// Writes `p` in the format above (n, then M one row per line, then q on one line; 17 significant digits).
 /// Throws nsts::invalid_argument when M is not square, q's size differs, n is outside
 /// [1, lcp_file_max_dimension] or an entry is not finite (read_lcp would refuse the output).
 /// Stream errors are left in `out`'s state for the caller to check.
@@ -117,10 +106,10 @@ inline void write_lcp(std::ostream& out, const lcp_problem<>& p) {
   detail::require_finite("q", p.q);
   out << n << '\n';
   for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j) out << (j ? " " : "") << detail::lcp_file_number(p.M(i, j));
+    for (Eigen::Index j = 0; j < n; ++j) out << (j ? " " : "") << detail::format_value(p.M(i, j));
     out << '\n';
   }
-  for (Eigen::Index i = 0; i < n; ++i) out << (i ? " " : "") << detail::lcp_file_number(p.q(i));
+  for (Eigen::Index i = 0; i < n; ++i) out << (i ? " " : "") << detail::format_value(p.q(i));
   out << '\n';
 }
 
