@@ -310,6 +310,46 @@ TEST(LemkeLcp, NearTiesInTheRatioTestStillSolve) {
   expect_diagonal_near_ties_solved(nsts::lemke_lcp<3>{});
 }
 
+// A chain of near-ties: k resting contacts of a column of balls (W tridiagonal, the ground row
+// 1 on the diagonal, the others 2) whose only load is a round-off-size q₀ = −t, next to an
+// independent impact (W = 2, q = −0.22). z₀ enters at 0.22, every row of the chain ties with its
+// row within 1e-12, and z₀ leaves at once; each support correction then finds one more link of
+// the chain (w₁ < 0 once z₀ > 0, and so on), none of the intermediate ones lowering the
+// residual. Independent answer: zᵢ = t·(k − i) on the chain (W z = t e₀ by substitution), 0.11
+// for the impact. (Met in a five-ball RK–Moreau run: t = 1.02e-13, k = 2.)
+template <class Solver>
+void expect_near_tie_chain_solved(const Solver& solver) {
+  for (const double t : {1.0183354159920555e-13, 1e-15, 1e-300}) {
+    for (Eigen::Index k = 2; k <= 6; ++k) {
+      SCOPED_TRACE("t = " + std::to_string(t) + ", chain of " + std::to_string(k));
+      const Eigen::Index n = k + 1;
+      Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
+      for (Eigen::Index i = 0; i < k; ++i) {
+        W(i, i) = i == 0 ? 1.0 : 2.0;
+        if (i + 1 < k) W(i, i + 1) = W(i + 1, i) = -1.0;
+      }
+      W(k, k) = 2.0;
+      Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+      q(0) = -t;
+      q(k) = -0.21993973169281347;
+      Eigen::VectorXd z;
+      const nsts::lcp_report r = solver.solve(W, q, z);
+      EXPECT_EQ(r.status, lcp_status::solved) << "residual " << r.residual;
+      ASSERT_EQ(z.size(), n);
+      for (Eigen::Index i = 0; i < k; ++i) {
+        const double exact = t * static_cast<double>(k - i);
+        EXPECT_NEAR(z(i), exact, 1e-14 * exact) << "i = " << i;
+      }
+      EXPECT_NEAR(z(k), -q(k) / 2.0, 1e-16);
+    }
+  }
+}
+
+TEST(LemkeLcp, ChainsOfNearTiesStillSolve) {
+  expect_near_tie_chain_solved(lemke{});
+  expect_near_tie_chain_solved(nsts::lemke_lcp<7>{});
+}
+
 // Murty's matrix M (1 on the diagonal, 2 above), d = e.
 //
 // q = −e: every ratio of the first pivot ties; the lexicographic rule compares the rows

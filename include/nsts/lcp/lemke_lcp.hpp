@@ -102,9 +102,10 @@ struct lemke_no_workspace {};
 /// step solves `W_SS z_S = −q_S` by partial-pivoting LU (that matrix is nonsingular for a
 /// complementary basis) and keeps whichever of the tableau's `z` and the refined one has the
 /// smaller residual (lcp_residual_value::tolerance_needed: the larger of the data-relative and
-/// the componentwise measure); if that still misses the tolerance, up to three support
-/// corrections re-solve on `{i : zᵢ > 0} ∪ {i : wᵢ < 0}`, each kept only when it lowers the
-/// residual (near-ties in the ratio test can end one pivot early). `solved` is reported only
+/// the componentwise measure); if that still misses the tolerance, support corrections re-solve
+/// on `{i : zᵢ > 0} ∪ {i : wᵢ < 0}` of the previous correction until that set repeats (at most
+/// n times), keeping the z of smallest residual (near-ties in the ratio test can end one pivot
+/// early, and a chain of near-tied contacts one pivot early per link). `solved` is reported only
 /// when the shared acceptance rule (lcp_residual_value::within) holds at `tolerance`, whatever
 /// the way the pivoting ended; otherwise the terminal z is classified by lcp_classify:
 /// `roundoff_limited` when only the data-relative measure misses (the basis is complementary to
@@ -219,7 +220,8 @@ struct lemke_lcp {
   /// `T` the tableau (n × (2n + 2)), `row` and `col` a pivot's row and column, `num` and
   /// `divisor` the ratio test's, `zt` the tableau's z, `zr` support_solve's, `lu` and `rhs` its
   /// system (it uses their leading k × k and k entries), `w` and `s` the residual's, `basis` the
-  /// basic variable of each row, `eligible` the ratio test's rows, `support` a basis' z's.
+  /// basic variable of each row, `eligible` the ratio test's rows (then the support
+  /// correction's last support), `support` a basis' z's.
   struct stack_frame {
     explicit stack_frame(Eigen::Index n)
         : T(n, 2 * n + 2),
@@ -524,16 +526,29 @@ struct lemke_lcp {
     // was about to reach zero may stay at −1e-12·z₀. Absolute round-off, but 100 % of the
     // componentwise residual when |qᵢ| is that small (met: W = I, q = (−1.5, −2.3e−13), a
     // ball hitting its wall at t ≈ 2 next to one at rest). Each pass re-solves on
-    // S = {i : zᵢ > 0} ∪ {i : wᵢ < 0} and keeps the result only while the residual decreases.
-    for (int pass = 0; at_solution && refine && !res.within(tolerance) && pass < 3; ++pass) {
-      residual(W, q, zt, f);  // f.w = W zt + q
+    // S = {i : zᵢ > 0} ∪ {i : wᵢ < 0} of the previous pass's z (a block-pivoting step) and keeps
+    // the z of smallest residual. A chain of such contacts needs one pass per link, the
+    // intermediate ones no better than the start (met: a column of resting balls with q =
+    // (−1e-13, 0, …) next to an impact, whose second link only the second pass finds): the
+    // passes go on until S repeats, at most n of them.
+    auto& last = f.eligible;  // the previous pass's support
+    Eigen::Index last_size = -1;
+    if (at_solution && refine && !res.within(tolerance)) f.zr = zt;
+    for (Eigen::Index pass = 0; at_solution && refine && !res.within(tolerance) && pass < n;
+         ++pass) {
+      residual(W, q, f.zr, f);  // f.w = W z + q
       Eigen::Index m = 0;
       for (Eigen::Index i = 0; i < n; ++i)
-        if (zt(i) > 0.0 || f.w(i) < 0.0) f.support(m++) = i;
+        if (f.zr(i) > 0.0 || f.w(i) < 0.0) f.support(m++) = i;
+      if (m == last_size && last.head(m) == f.support.head(m)) break;
+      last.head(m) = f.support.head(m);
+      last_size = m;
       const lcp_residual_value rr = support_solve(W, q, m, f);
-      if (!(rr.tolerance_needed() < res.tolerance_needed())) break;
-      zt = f.zr;
-      res = rr;
+      if (!std::isfinite(rr.tolerance_needed())) break;
+      if (rr.tolerance_needed() < res.tolerance_needed()) {
+        zt = f.zr;
+        res = rr;
+      }
     }
     z.derived() = zt;
     rep.set_residual(res);
