@@ -22,6 +22,7 @@ TEST(StepStatus, EveryStatusHasItsName) {
   EXPECT_STREQ(nsts::to_string(step_status::too_many_rejections), "too_many_rejections");
   EXPECT_STREQ(nsts::to_string(step_status::event_accumulation), "event_accumulation");
   EXPECT_STREQ(nsts::to_string(step_status::ode_solver_failed), "ode_solver_failed");
+  EXPECT_STREQ(nsts::to_string(step_status::work_limit_exceeded), "work_limit_exceeded");
 }
 
 TEST(StepStatus, NamesAreDistinctAndUsableAtCompileTime) {
@@ -33,8 +34,9 @@ TEST(StepStatus, NamesAreDistinctAndUsableAtCompileTime) {
                                        nsts::to_string(step_status::step_too_small),
                                        nsts::to_string(step_status::too_many_rejections),
                                        nsts::to_string(step_status::event_accumulation),
-                                       nsts::to_string(step_status::ode_solver_failed)};
-  EXPECT_EQ(names.size(), 9u);
+                                       nsts::to_string(step_status::ode_solver_failed),
+                                       nsts::to_string(step_status::work_limit_exceeded)};
+  EXPECT_EQ(names.size(), 10u);
   static_assert(nsts::to_string(step_status::success)[0] == 's');
   static_assert(noexcept(nsts::to_string(step_status::success)));
 }

@@ -16,6 +16,7 @@ enum class step_status {
   too_many_rejections,   ///< an adaptive step was rejected max_rejections times (untouched)
   event_accumulation,    ///< event-driven: events accumulate (guard of event_driven_parameters)
   ode_solver_failed,     ///< event-driven: the ODE solver (CVODE) stopped with an error
+  work_limit_exceeded,   ///< RK–Moreau: the step exceeded its work bound (state untouched)
 };
 
 /// Human-readable name of a status ("success", "lcp_failed", …).
@@ -30,6 +31,7 @@ constexpr const char* to_string(step_status s) noexcept {
     case step_status::too_many_rejections: return "too_many_rejections";
     case step_status::event_accumulation: return "event_accumulation";
     case step_status::ode_solver_failed: return "ode_solver_failed";
+    case step_status::work_limit_exceeded: return "work_limit_exceeded";
   }
   return "unknown";
 }

@@ -133,6 +133,10 @@ class rk_event_stepper {
     for (;;) {
       const double tau = t_end - cur.t;
       if (!(tau > 0.0)) break;
+      if (w.force_evaluations > p_.max_force_evaluations_per_step) {
+        r.status = step_status::work_limit_exceeded;
+        return r;
+      }
       const double wk = width(wbase, cur.t);
       const Eigen::Index n_closed = I.count();
       auto&& idx = sized_.get(&sized_workspace::idx, n_closed);
@@ -478,6 +482,9 @@ class rk_event_stepper {
     double width_mark = hi.tau - lo.tau;
     int since_mark = 0;
     for (int probes = 0; hi.tau - lo.tau > wk && probes < p_.max_location_steps; ++probes) {
+      if (w.force_evaluations > p_.max_force_evaluations_per_step) {
+        return step_status::work_limit_exceeded;
+      }
       const double span = hi.tau - lo.tau;
       bool bisect = false;
       if (since_mark >= 4) {

@@ -212,7 +212,7 @@ class rk_model_ops {
 
   /// `(d/dt G)ᵀ v` per contact, i.e. `vᵀ ∇²g^α v`: zero for linear constraints, the policy's
   /// `curvature(q, v)` when it has one, else a fourth-order central difference of G along v
-  /// (step ε^{1/5}·max(1, ‖q‖∞)/‖v‖∞, four Jacobian evaluations, relative error about
+  /// (step ε^{1/5}·max(1, ‖q‖∞) along v/‖v‖∞, four Jacobian evaluations, relative error about
   /// ε^{4/5} ≈ 3e-13: below the Newton tolerance of the stages).
   cvec curvature(const vec& q, const vec& v) const {
     if constexpr (constraints_type::is_linear) {
@@ -220,13 +220,15 @@ class rk_model_ops {
     } else if constexpr (has_curvature<constraints_type>::value) {
       return model_.constraints().curvature(q, v);
     } else {
+      // Along the unit direction u = v/‖v‖∞, scaled back by ‖v‖∞² (quadratic in v): a step
+      // d/‖v‖∞ along v would overflow for the subnormal velocities of a body at rest.
       const double vn = v.template lpNorm<Eigen::Infinity>();
       if (!(vn > 0.0)) return cvec::Zero(contacts());
-      const double d =
-          std::pow(eps, 0.2) * std::max(1.0, q.template lpNorm<Eigen::Infinity>()) / vn;
-      const matrix_nm D = 8.0 * (jacobian(q + d * v) - jacobian(q - d * v)) -
-                          (jacobian(q + 2.0 * d * v) - jacobian(q - 2.0 * d * v));
-      return D.transpose() * v / (12.0 * d);
+      const vec u = v / vn;
+      const double d = std::pow(eps, 0.2) * std::max(1.0, q.template lpNorm<Eigen::Infinity>());
+      const matrix_nm D = 8.0 * (jacobian(q + d * u) - jacobian(q - d * u)) -
+                          (jacobian(q + 2.0 * d * u) - jacobian(q - 2.0 * d * u));
+      return (D.transpose() * u) * (vn * vn / (12.0 * d));
     }
   }
 
@@ -306,14 +308,19 @@ class rk_model_ops {
     if constexpr (!constraints_type::is_linear) a += curvature(x.q, x.v);
     const double floor_u = 64.0 * eps * std::max(1.0, x.v.template lpNorm<Eigen::Infinity>());
     const double floor_g = 64.0 * eps * std::max(1.0, x.q.template lpNorm<Eigen::Infinity>());
+    // The rule on contact k with the acceleration scale s (see rk_moreau_parameters).
+    const auto closable = [&](Eigen::Index k, double s) {
+      const double u = std::abs(U(k));
+      const double eps_u =
+          std::max(p.closing_velocity_factor * w * s, std::sqrt(2.0 * s * floor_g)) + floor_u;
+      const double eps_g = p.closing_gap_factor * w * (w * s + u) + floor_g;
+      return g(k) <= eps_g && u <= eps_u;
+    };
+    auto&& scale = scratch_.get(&scratch::scale);
     auto&& candidate = scratch_.get(&scratch::candidate);
+    scale = a.cwiseAbs();
     candidate.resize(m);
-    for (Eigen::Index k = 0; k < m; ++k) {
-      const double an = std::abs(a(k));
-      const double eps_u = p.closing_velocity_factor * w * an + floor_u;
-      const double eps_g = p.closing_gap_factor * w * (w * an + std::abs(U(k))) + floor_g;
-      candidate(k) = g(k) <= eps_g && std::abs(U(k)) <= eps_u;
-    }
+    for (Eigen::Index k = 0; k < m; ++k) candidate(k) = closable(k, scale(k));
     if (!candidate.any()) return step_status::success;
     auto&& MiG = scratch_.get(&scratch::MiG);
     auto&& W = scratch_.get(&scratch::W);
@@ -322,19 +329,31 @@ class rk_model_ops {
     W.noalias() = G.transpose() * MiG;
     auto&& lcp = scratch_.get(&scratch::lcp);
     z.setZero(m);
-    int count = 0;
-    if (!solve_active_lcp<max_active>(backend_, W, a, candidate, z, work, count, lcp)) {
-      return step_status::lcp_failed;
+    // The candidates' multipliers act on the other contacts too (a ball resting on a resting
+    // ball has no free relative acceleration, only the one the lower contact's force gives it):
+    // each LCP raises the scales to |a_k| + Σ_j |W_kj z_j|, which may admit more candidates;
+    // the set only grows, so at most m solves.
+    for (;;) {
+      int count = 0;
+      if (!solve_active_lcp<max_active>(backend_, W, a, candidate, z, work, count, lcp)) {
+        return step_status::lcp_failed;
+      }
+      bool grown = false;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        double row = std::abs(a(k));
+        for (Eigen::Index j = 0; j < m; ++j) row += std::abs(W(k, j) * z(j));
+        scale(k) = row;
+        if (!candidate(k) && closable(k, row)) candidate(k) = grown = true;
+      }
+      if (!grown) break;
     }
     for (Eigen::Index k = 0; k < m; ++k) {
       if (!candidate(k)) continue;
-      double row = std::abs(a(k));
-      for (Eigen::Index j = 0; j < m; ++j) row += std::abs(W(k, j) * z(j));
-      const double scale = row / W(k, k);
-      if (z(k) > 64.0 * eps * scale) {
+      const double threshold = 64.0 * eps * scale(k) / W(k, k);
+      if (z(k) > threshold) {
         closed(k) = true;
         lambda(k) = z(k);
-        lambda_scale(k) = scale;
+        lambda_scale(k) = scale(k) / W(k, k);
       }
     }
     auto&& idx = sized_.get(&sized_scratch::idx, closed.count());
@@ -590,7 +609,7 @@ class rk_model_ops {
     for (vec* x : {&s.F, &s.MiF, &s.v, &s.vt, &s.qt, &s.dv, &s.r, &s.v_free, &s.v_next}) {
       x->resize(n);
     }
-    for (cvec* x : {&s.g, &s.U, &s.a, &s.z, &s.b, &s.c}) x->resize(m);
+    for (cvec* x : {&s.g, &s.U, &s.a, &s.z, &s.b, &s.c, &s.scale}) x->resize(m);
     s.candidate.resize(m);
     s.MiG.resize(n, m);
     s.JiG.resize(n, m);
@@ -614,6 +633,7 @@ class rk_model_ops {
   struct scratch {
     vec F, MiF;                            // force and M⁻¹ force
     cvec g, U, a, z, b, c;                 // per contact: gap, Gᵀv, free acceleration, LCP
+    cvec scale;                            // classify's acceleration scales
     mask candidate;                        // classify's closing candidates
     matrix_nm MiG, JiG;                    // M⁻¹G (classify), J⁻¹G (moreau_window)
     matrix_mm W;                           // the Delassus matrix of an LCP

@@ -13,20 +13,39 @@ namespace nsts {
 /// contact α at a state (q, v) is
 ///
 ///     g^α ≤ ε_g^α,  |U^α| ≤ ε_U^α,  λ^α > ε_λ^α  (the acceleration-level LCP (63) keeps it),
-///     ε_U^α = closing_velocity_factor · w · |a^α| + 64ε·max(1, ‖v‖∞),
-///     ε_g^α = closing_gap_factor · w · (w|a^α| + |U^α|) + 64ε·max(1, ‖q‖∞),
-///     ε_λ^α = 64ε · (|a^α| + Σ_β |W_αβ λ^β|) / W_αα,
+///     ε_U^α = max(closing_velocity_factor · w · s^α, √(2 s^α δ_q)) + 64ε·max(1, ‖v‖∞),
+///     ε_g^α = closing_gap_factor · w · (w s^α + |U^α|) + δ_q,   δ_q = 64ε·max(1, ‖q‖∞),
+///     ε_λ^α = 64ε · s^α / W_αα,
 ///
-/// with `a = Gᵀ M⁻¹ force + (d/dt G)ᵀ v` the free normal acceleration and `W = Gᵀ M⁻¹ G`.
-/// Why these: a Moreau step over a window of length w leaves a velocity error O(w|a|) and a gap
-/// O(w² |a| + w|U|) (SPEC §6: without the gap term the accumulation never ends); speeds below
-/// that are noise, and the motion neglected by closing then (height ≤ ε_U²/(2|a|), duration
-/// ≤ 2ε_U/(|a|(1 − ρ))) is far below the window's own error. The 64ε terms are round-off floors
-/// (absolute for a state of unit size, relative beyond).
+/// with `W = Gᵀ M⁻¹ G`, `a = Gᵀ M⁻¹ force + (d/dt G)ᵀ v` the free normal acceleration and
+/// `s^α = |a^α| + Σ_β |W_αβ λ^β|` the contact's acceleration scale, λ the LCP's multipliers on
+/// the candidates (`s = |a|` before the first LCP; each LCP may raise the scales and admit more
+/// candidates, at most one LCP per contact). The multipliers enter s because a contact's
+/// relative acceleration may come from the other contacts only: two balls of a falling column
+/// have none of their own (both fall at −g), but a ball resting on a resting ball gets −g
+/// relative to it from the lower contact's force.
+///
+/// Why these: a Moreau step over a window of length w leaves a velocity error O(w s) and a gap
+/// O(w² s + w|U|) (the paper's Section 5: without the gap term the accumulation never ends);
+/// speeds below that are noise, and the motion neglected by closing then (height ≤ ε_U²/(2s),
+/// duration ≤ 2ε_U/(s(1 − ρ))) is far below the window's own error. The √(2 s δ_q) term: a
+/// rebound at speed U rises U²/(2s), and below δ_q, the round-off of the gap, that flight cannot
+/// be resolved (the event location sees only noise; a Radau IIA 5 column at h = 1e-2 cycled at
+/// U ≈ 6e-9 for 10⁵ windows per step): it is rest within round-off. The 64ε terms are round-off
+/// floors (absolute for a state of unit size, relative beyond).
+///
+/// Caps: a step stops locating events after `max_windows_per_step` windows (the rest of the
+/// step is then one Moreau step, order 1 there, counted in work_counters::moreau_fallbacks), and
+/// fails with step_status::work_limit_exceeded after `max_force_evaluations_per_step` force
+/// evaluations (state untouched). Measured on the multibody scenes at h = 1e-2 (a column of 5
+/// and of 20 balls, the rocking block, the double pendulum; every tableau): at most 72 windows
+/// and 1.7·10⁴ force evaluations in one step, so the defaults stop only a stall.
 struct rk_moreau_parameters {
   /// C > 0: the critical window has length ≤ C hᵖ⁺¹ (the paper's user constant). Smaller C
   /// shrinks the windows' error O(C hᵖ⁺¹) at no cost in RK steps (the secant location
-  /// converges superlinearly).
+  /// converges superlinearly), but more bounces of an accumulation are resolved before the
+  /// closing rule ends it (about log₂(U₀/ε_U) windows per contact): C trades accuracy inside
+  /// accumulations against windows. C = 1 is the default on every scene measured.
   ///
   /// A window is capped at the step: w ≤ h, and a window never reaches past what is left of
   /// its step. With C hᵖ⁺¹ ≥ h (C ≥ h⁻ᵖ, e.g. C = 1e20) no event is located: a step whose
@@ -64,8 +83,14 @@ struct rk_moreau_parameters {
   /// as the window if the cap is hit.
   int max_location_steps = 200;
   /// ≥ 1: critical windows allowed in one step; beyond, the rest of the step is crossed by one
-  /// Moreau step (counted in work_counters::moreau_fallbacks; order 1 there).
-  int max_windows_per_step = 100000;
+  /// Moreau step (counted in work_counters::moreau_fallbacks; order 1 there). Smaller values
+  /// trade the tableau's order inside dense accumulations for a bounded cost per step.
+  int max_windows_per_step = 10000;
+  /// ≥ 1: force evaluations allowed in one step (its trial, location and window steps);
+  /// beyond, the step stops with step_status::work_limit_exceeded, the state and the contact
+  /// set untouched (a smaller h, or a larger bound, is the user's choice then). At about
+  /// 0.4 µs per evaluation on the small scenes, the default bounds a step to under a second.
+  long max_force_evaluations_per_step = 1000000;
 };
 
 namespace detail {
@@ -85,6 +110,8 @@ inline void validate(const rk_moreau_parameters& p) {
   require(p.max_location_steps >= 1, "max_location_steps", p.max_location_steps, "must be >= 1");
   require(p.max_windows_per_step >= 1, "max_windows_per_step", p.max_windows_per_step,
           "must be >= 1");
+  require(p.max_force_evaluations_per_step >= 1, "max_force_evaluations_per_step",
+          static_cast<double>(p.max_force_evaluations_per_step), "must be >= 1");
 }
 
 }  // namespace detail

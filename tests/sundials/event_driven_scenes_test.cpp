@@ -1,0 +1,108 @@
+// The event-driven integrator at its defaults on the multibody scenes (the ball column, the
+// rocking block, the double pendulum against a wall), with and without the rest heuristic: each
+// run finishes — at T, or with the documented event_accumulation and the time it reached — and
+// with the heuristic the column and the block come to rest with their exact static multipliers.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "nsts/scenes/ball_column.hpp"
+#include "nsts/scenes/double_pendulum_wall.hpp"
+#include "nsts/scenes/rocking_block.hpp"
+#include "nsts/sundials/event_driven.hpp"
+
+namespace {
+
+using nsts::event_driven;
+using nsts::event_driven_parameters;
+using nsts::step_status;
+namespace scenes = nsts::scenes;
+
+struct run_result {
+  nsts::step_result r;
+  double t = 0.0;
+  double speed = 0.0;        // ‖v‖∞ at the end
+  double lambda_error = 0.0;  // max |λ − exact| / max |exact| (closed contacts)
+  long closed = 0;
+  long events = 0;
+};
+
+template <class Model, class Exact>
+run_result run(const Model& model, nsts::state<Model::dofs_at_compile_time> x, double T,
+               bool heuristic, const Exact& exact) {
+  event_driven_parameters p;
+  p.rest_heuristic = heuristic;
+  event_driven<Model> s(model, p);
+  run_result o;
+  o.r = s.advance_to(x, T);
+  o.t = x.t;
+  o.speed = x.v.template lpNorm<Eigen::Infinity>();
+  o.closed = s.closed_contacts().count();
+  o.events = s.events();
+  if (exact.size() > 0) {
+    o.lambda_error = (s.multiplier() - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff();
+  }
+  return o;
+}
+
+void report(const char* scene, bool heuristic, const run_result& o) {
+  std::printf("[%s, event-driven%s] %s at t = %.6f, %ld events, %ld closed, |v|inf = %.2e, "
+              "lambda error %.2e, %ld force evaluations\n",
+              scene, heuristic ? " + rest heuristic" : "", nsts::to_string(o.r.status), o.t,
+              o.events, o.closed, o.speed, o.lambda_error, o.r.work.force_evaluations);
+}
+
+// Without the heuristic the guard stops the run at the first accumulation (documented), before
+// T; with it the scene comes to rest, every contact closed, with its exact static multipliers.
+template <class Model, class Exact>
+void expect_accumulation_or_rest(const char* scene, const Model& model,
+                                 const nsts::state<Model::dofs_at_compile_time>& x0, double T,
+                                 const Exact& exact) {
+  SCOPED_TRACE(scene);
+  const run_result plain = run(model, x0, T, false, exact);
+  report(scene, false, plain);
+  EXPECT_EQ(plain.r.status, step_status::event_accumulation);
+  EXPECT_LT(plain.t, T);
+  const run_result rest = run(model, x0, T, true, exact);
+  report(scene, true, rest);
+  ASSERT_EQ(rest.r.status, step_status::success);
+  EXPECT_EQ(rest.t, T);
+  EXPECT_EQ(rest.closed, exact.size());
+  EXPECT_LE(rest.speed, 1e-8);
+  EXPECT_LE(rest.lambda_error, 1e-8);
+}
+
+// The column's balls settle in accumulations (the first one at t ≈ 0.2, after the first impact
+// at t = 0.101), and rest with λ_i = (N − i) m g.
+TEST(EventDrivenScenes, ColumnStopsAtAnAccumulationOrRestsWithTheHeuristic) {
+  const scenes::ball_column_parameters p;
+  expect_accumulation_or_rest("column", scenes::make_ball_column<5>(p),
+                              scenes::ball_column_initial_state<5>(p), 3.0,
+                              scenes::ball_column_static_multipliers<5>(p));
+}
+
+// The block rocks on one corner, then the other, and rests flat with m g / 2 per corner.
+TEST(EventDrivenScenes, BlockStopsAtAnAccumulationOrRestsWithTheHeuristic) {
+  const scenes::rocking_block_parameters p;
+  expect_accumulation_or_rest("block", scenes::make_rocking_block(p),
+                              scenes::rocking_block_initial_state(p), 2.0,
+                              scenes::rocking_block_rest_multipliers(p));
+}
+
+// One impact at a time: no accumulation, both variants reach T through the three impacts.
+TEST(EventDrivenScenes, PendulumReachesTheEndThroughItsImpacts) {
+  const scenes::double_pendulum_wall_parameters p;
+  const auto model = scenes::make_double_pendulum_wall(p);
+  for (const bool heuristic : {false, true}) {
+    const run_result o =
+        run(model, scenes::double_pendulum_wall_initial_state(p), 2.0, heuristic,
+            Eigen::VectorXd());
+    report("double pendulum", heuristic, o);
+    ASSERT_EQ(o.r.status, step_status::success) << heuristic;
+    EXPECT_EQ(o.t, 2.0);
+    EXPECT_EQ(o.events, 3) << heuristic;
+  }
+}
+
+}  // namespace
