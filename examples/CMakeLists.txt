@@ -1,7 +1,7 @@
 # The examples need CLI11 for their command line (a dependency of the examples only).
 find_package(CLI11 REQUIRED CONFIG)
 
-foreach(example bouncing_ball linear_oscillator lcp_solve)
+foreach(example bouncing_ball linear_oscillator multibody lcp_solve)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE nsts::nsts CLI11::CLI11)
   nsts_strict_target(${example})
@@ -11,6 +11,7 @@ endforeach()
 if(TARGET nsts::sundials)
   target_link_libraries(bouncing_ball PRIVATE nsts::sundials)
   target_link_libraries(linear_oscillator PRIVATE nsts::sundials)
+  target_link_libraries(multibody PRIVATE nsts::sundials)
 endif()
 
 if(NSTS_BUILD_TESTS)

@@ -1,6 +1,7 @@
 #pragma once
-// Shared command line and run loop of the 1-DOF academic examples (bouncing_ball,
-// linear_oscillator). Not part of the library: the examples' own helper.
+// Shared command line, stepper selection and run loop of the examples: the 1-DOF academic
+// examples (bouncing_ball, linear_oscillator: run) and the multibody scenes (multibody, which
+// has its own run on with_integrator). Not part of the library: the examples' own helper.
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -208,11 +209,14 @@ inline void add_run_options(CLI::App& app, run_options& o) {
                  "renamed over FILE at the end (a failed write leaves FILE as it was)");
 }
 
-/// Parses the command line; returns -1 to go on, or the exit status (0 after --help, 2 on a bad
-/// flag or value, with a message naming it on stderr).
-inline int parse(CLI::App& app, int argc, char** argv) {
+/// Parses the command line, then calls `check()`, which may throw CLI::ValidationError for a
+/// combination of flags that no single option can check; returns -1 to go on, or the exit status
+/// (0 after --help, 2 on a bad flag or value, with a message naming it on stderr).
+template <class Check>
+int parse(CLI::App& app, int argc, char** argv, Check&& check) {
   try {
     app.parse(argc, argv);
+    check();
   } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     return 0;
@@ -221,6 +225,9 @@ inline int parse(CLI::App& app, int argc, char** argv) {
     return 2;
   }
   return -1;
+}
+inline int parse(CLI::App& app, int argc, char** argv) {
+  return parse(app, argc, argv, [] {});
 }
 
 /// Calls `f(stepper)` with the RK–Moreau stepper of `o` (integrator and tableau).
@@ -430,64 +437,30 @@ class run_recorder {
   double min_q_ = std::numeric_limits<double>::infinity();
 };
 
-/// Integrates the scene with the chosen integrator, writes the CSV if asked, and prints one
-/// summary line of key=value pairs: work, wall time, and the errors against the exact solution
-/// (L1 and uniform norms of q and v on the grid, Hausdorff distance of q's graphs), measured
-/// while the run goes (memory independent of the number of steps; the values of
-/// nsts::measure_errors, see nsts/norms/streaming_errors.hpp). The
-/// RK–Moreau integrators add `tableau=`, `C=` after the integrator and their counters
-/// (rk_steps, rejected_steps, event_location_steps, critical_windows) at the end. The adaptive
-/// integrators (integrate_adaptive from h0 = --h) add `atol=`, `rtol=`, `guard=`, `p=` after the
-/// integrator and `rejected_steps`, the smallest and largest accepted step and the most
-/// negative gap on the grid (`min_q`) at the end. The event-driven integrator
-/// (integrate_event_driven, output grid of spacing --h) adds `atol=`, `rtol=`, `heuristic=`
-/// after the integrator and `events`, `impacts`, `rejected_steps` (CVODE's error-test
-/// failures) at the end; `steps` are CVODE's steps.
-///
-/// Every check comes first (the stepper's parameters, the step count, the measurement's
-/// size): a bad value throws nsts::invalid_argument (exit 2, see guarded) before the CSV is
-/// opened. Exit status 0 on success; 1 when the integration reported a numerical failure
-/// (step_too_small included; the CSV then holds the states up to it) — for event-driven also
-/// when the accumulation guard stopped it (status=event_accumulation, with the time reached on
-/// stderr and the errors measured up to that time) — or when writing the CSV or the summary
-/// failed (a message names the file; the CSV is then not written); 2 when the CSV cannot be
-/// opened.
-template <class Model, class Exact>
-int run(const char* program, const Model& model, nsts::state<1> x, const Exact& exact,
-        const run_options& o) {
+/// The event-driven integrator's counters, read from its stepper after the run (0 for the other
+/// integrators): events crossed and impacts among them.
+struct event_counts {
+  long events = 0;
+  long impacts = 0;
+};
+
+/// Builds the stepper that `o` selects for `model` (--integrator, --tableau, --C, --theta,
+/// --gamma, --atol, --rtol, --p, --rest-heuristic), checks its loop's own arguments (the step
+/// count of a constant-step loop or of the event-driven output grid) and calls `go(loop)` once:
+/// `loop(observer)` runs that stepper's loop on `x` up to --T — integrate_const with --h
+/// (moreau, moreau-projected, the RK–Moreau hybrids), integrate_adaptive from h0 = --h
+/// (adaptive-moreau*) or integrate_event_driven on an output grid of spacing --h
+/// (event-driven) — and returns its nsts::integrate_result. `go` runs its own checks and
+/// opens its outputs before calling `loop`, so that every bad value the stepper or the loop
+/// finds up front (nsts::invalid_argument) comes before any output. An RK–Moreau window
+/// constant whose window exceeds the step is said on stderr, naming `program`.
+template <class Model, class State, class Go>
+event_counts with_integrator(const char* program, const Model& model, State& x,
+                             const run_options& o, Go&& go) {
   nsts::moreau_jean_parameters p;
   p.theta = o.theta;
   p.gamma = o.gamma;
-  const double spacing = sample_spacing(o);
-  const auto start_clock = [] { return std::chrono::steady_clock::now(); };
-  nsts::integrate_result res;
-  long events = 0, impacts = 0;  // event-driven only
-  csv_output csv;
-  std::optional<run_recorder<Exact>> recorder;
-  double wall = 0.0;
-  // Called with each stepper once it is built and the loop's own arguments are checked:
-  // checks the measurement's size, opens the CSV, runs `loop(recorder)` and times it.
-  const auto go = [&](auto&& loop) {
-    const double samples = (o.T - x.t) / spacing;
-    if (!(samples <= max_measured_samples)) {
-      char buf[320];
-      std::snprintf(buf, sizeof buf,
-                    "the error measurement samples the exact solution every min(h, 1e-3)/8 = "
-                    "%.6g up to T: %.3g points, more than its limit of %.3g (choose a shorter T)",
-                    spacing, samples, max_measured_samples);
-      nsts::detail::require(false, "T", o.T, buf);
-    }
-    if (!o.csv.empty()) {
-      const std::string why = csv.open(o.csv);
-      if (!why.empty()) throw csv_open_error("--csv = " + o.csv + ": " + why);
-    }
-    recorder.emplace(exact, spacing, &csv);
-    const auto start = start_clock();
-    res = loop(*recorder);
-    recorder->flush();
-    wall = std::chrono::duration<double>(start_clock() - start).count() -
-           recorder->measuring_seconds();
-  };
+  event_counts counts;
   const auto constant = [&](auto& stepper) {
     (void)nsts::constant_step_count(x.t, o.T, o.h);
     go([&](auto& observer) { return nsts::integrate_const(stepper, x, o.T, o.h, observer); });
@@ -515,8 +488,8 @@ int run(const char* program, const Model& model, nsts::state<1> x, const Exact& 
     go([&](auto& observer) {
       return nsts::integrate_event_driven(stepper, x, o.T, o.h, observer);
     });
-    events = stepper.events();
-    impacts = static_cast<long>(stepper.impact_times().size());
+    counts.events = stepper.events();
+    counts.impacts = static_cast<long>(stepper.impact_times().size());
 #endif
   } else if (o.integrator == "moreau-projected") {
     nsts::moreau_jean_projected<Model> stepper(model, p);
@@ -536,59 +509,64 @@ int run(const char* program, const Model& model, nsts::state<1> x, const Exact& 
       constant(stepper);
     });
   }
+  return counts;
+}
 
-  // A run that failed on its first step has no grid to measure: its errors print as nan.
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  nsts::solution_errors e{nan, nan, nan, nan, nan};
-  if (recorder->errors().size() >= 2) {
-    e = recorder->errors().finish();
-    if (!recorder->errors().hausdorff_exact()) {
-      std::fprintf(stderr,
-                   "%s: note: err_q_hausdorff is an upper bound: the distance is wider in time "
-                   "than the points the measurement holds (it is at least %.6e)\n",
-                   program, recorder->errors().hausdorff_lower_bound());
-    }
-  }
-  std::string csv_error;
-  if (csv.is_open()) csv_error = csv.commit();
-  std::string rk_head, rk_tail;
+/// The integrator's own fields of a summary line: `head` follows `integrator=`, `tail` ends
+/// the line (each empty, or starting with a space).
+struct integrator_fields {
+  std::string head, tail;
+};
+
+/// The fields of `o`'s integrator. RK–Moreau: `tableau=`, `C=`; then `rk_steps`,
+/// `rejected_steps`, `event_location_steps`, `critical_windows`. Adaptive Moreau: `atol=`,
+/// `rtol=`, `guard=`, `p=`; then `rejected_steps`, the smallest and largest step between
+/// observations `h_min_used`, `h_max_used` and, when given, `min_q`. Event-driven: `atol=`,
+/// `rtol=`, `heuristic=`; then `events`, `impacts`, `rejected_steps` (CVODE's error-test
+/// failures). None for moreau and moreau-projected.
+inline integrator_fields summary_fields(const run_options& o, const nsts::integrate_result& res,
+                                        const event_counts& counts, double h_min, double h_max,
+                                        std::optional<double> min_q = std::nullopt) {
+  integrator_fields f;
+  char buf[256];
   if (is_rk(o)) {
-    char buf[256];
     std::snprintf(buf, sizeof buf, " tableau=%s C=%.17g", o.tableau.c_str(), o.C);
-    rk_head = buf;
+    f.head = buf;
     std::snprintf(buf, sizeof buf,
                   " rk_steps=%ld rejected_steps=%ld event_location_steps=%ld critical_windows=%ld",
                   res.work.rk_steps, res.work.rejected_steps, res.work.event_location_steps,
                   res.work.critical_windows);
-    rk_tail = buf;
+    f.tail = buf;
   }
   if (is_adaptive(o)) {
-    char buf[256];
     std::snprintf(buf, sizeof buf, " atol=%.17g rtol=%.17g guard=%d p=%d", o.atol, o.rtol,
                   o.integrator == "adaptive-moreau" ? 1 : 0, o.p);
-    rk_head = buf;
-    std::snprintf(buf, sizeof buf, " rejected_steps=%ld h_min_used=%.6g h_max_used=%.6g min_q=%.6e",
-                  res.work.rejected_steps, recorder->h_min(), recorder->h_max(),
-                  recorder->min_q());
-    rk_tail = buf;
+    f.head = buf;
+    std::snprintf(buf, sizeof buf, " rejected_steps=%ld h_min_used=%.6g h_max_used=%.6g",
+                  res.work.rejected_steps, h_min, h_max);
+    f.tail = buf;
+    if (min_q) {
+      std::snprintf(buf, sizeof buf, " min_q=%.6e", *min_q);
+      f.tail += buf;
+    }
   }
   if (is_event_driven(o)) {
-    char buf[256];
     std::snprintf(buf, sizeof buf, " atol=%.17g rtol=%.17g heuristic=%d", o.atol, o.rtol,
                   o.rest_heuristic ? 1 : 0);
-    rk_head = buf;
-    std::snprintf(buf, sizeof buf, " events=%ld impacts=%ld rejected_steps=%ld", events, impacts,
-                  res.work.rejected_steps);
-    rk_tail = buf;
+    f.head = buf;
+    std::snprintf(buf, sizeof buf, " events=%ld impacts=%ld rejected_steps=%ld", counts.events,
+                  counts.impacts, res.work.rejected_steps);
+    f.tail = buf;
   }
-  std::printf(
-      "integrator=%s%s theta=%.17g gamma=%.17g h=%.17g T=%.17g status=%s steps=%ld "
-      "force_evaluations=%ld lcp_solves=%ld newton_iterations=%ld wall_s=%.6g "
-      "err_q_L1=%.6e err_q_inf=%.6e err_v_L1=%.6e err_v_inf=%.6e err_q_hausdorff=%.6e%s\n",
-      o.integrator.c_str(), rk_head.c_str(), o.theta, o.gamma, o.h, o.T,
-      nsts::to_string(res.status), res.steps, res.work.force_evaluations, res.work.lcp_solves,
-      res.work.newton_iterations, wall, e.q_L1, e.q_uniform, e.v_L1, e.v_uniform, e.q_hausdorff,
-      rk_tail.c_str());
+  return f;
+}
+
+/// The exit status of a run whose summary line has been printed: 0, or 1 with a message on
+/// stderr when the integration stopped on a numerical failure ("integration stopped at t = …:
+/// status"), when writing the CSV failed (`csv_error`, from csv_output::commit) or when the
+/// summary could not be written to standard output.
+inline int finish_run(const char* program, const run_options& o,
+                      const nsts::integrate_result& res, const std::string& csv_error) {
   int status = 0;
   if (!res.ok()) {
     std::fprintf(stderr, "integration stopped at t = %.17g: %s\n", res.t,
@@ -604,6 +582,83 @@ int run(const char* program, const Model& model, nsts::state<1> x, const Exact& 
     status = 1;
   }
   return status;
+}
+
+/// Integrates the 1-DOF scene with the chosen integrator (with_integrator), writes the CSV if
+/// asked, and prints one summary line of key=value pairs: work, wall time, and the errors
+/// against the exact solution (L1 and uniform norms of q and v on the grid, Hausdorff distance
+/// of q's graphs), measured while the run goes (memory independent of the number of steps; the
+/// values of nsts::measure_errors, see nsts/norms/streaming_errors.hpp), followed by the
+/// integrator's fields (summary_fields; the adaptive integrators' `min_q` is the most negative
+/// gap on the grid); for event-driven `steps` are CVODE's steps.
+///
+/// Every check comes first (the stepper's parameters, the step count, the measurement's
+/// size): a bad value throws nsts::invalid_argument (exit 2, see guarded) before the CSV is
+/// opened. Exit status 0 on success; 1 when the integration reported a numerical failure
+/// (step_too_small included; the CSV then holds the states up to it) — for event-driven also
+/// when the accumulation guard stopped it (status=event_accumulation, with the time reached on
+/// stderr and the errors measured up to that time) — or when writing the CSV or the summary
+/// failed (a message names the file; the CSV is then not written); 2 when the CSV cannot be
+/// opened.
+template <class Model, class Exact>
+int run(const char* program, const Model& model, nsts::state<1> x, const Exact& exact,
+        const run_options& o) {
+  const double spacing = sample_spacing(o);
+  const auto start_clock = [] { return std::chrono::steady_clock::now(); };
+  nsts::integrate_result res;
+  csv_output csv;
+  std::optional<run_recorder<Exact>> recorder;
+  double wall = 0.0;
+  // Called with the loop once the stepper is built and the loop's own arguments are checked:
+  // checks the measurement's size, opens the CSV, runs `loop(recorder)` and times it.
+  const auto go = [&](auto&& loop) {
+    const double samples = (o.T - x.t) / spacing;
+    if (!(samples <= max_measured_samples)) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "the error measurement samples the exact solution every min(h, 1e-3)/8 = "
+                    "%.6g up to T: %.3g points, more than its limit of %.3g (choose a shorter T)",
+                    spacing, samples, max_measured_samples);
+      nsts::detail::require(false, "T", o.T, buf);
+    }
+    if (!o.csv.empty()) {
+      const std::string why = csv.open(o.csv);
+      if (!why.empty()) throw csv_open_error("--csv = " + o.csv + ": " + why);
+    }
+    recorder.emplace(exact, spacing, &csv);
+    const auto start = start_clock();
+    res = loop(*recorder);
+    recorder->flush();
+    wall = std::chrono::duration<double>(start_clock() - start).count() -
+           recorder->measuring_seconds();
+  };
+  const event_counts counts = with_integrator(program, model, x, o, go);
+
+  // A run that failed on its first step has no grid to measure: its errors print as nan.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  nsts::solution_errors e{nan, nan, nan, nan, nan};
+  if (recorder->errors().size() >= 2) {
+    e = recorder->errors().finish();
+    if (!recorder->errors().hausdorff_exact()) {
+      std::fprintf(stderr,
+                   "%s: note: err_q_hausdorff is an upper bound: the distance is wider in time "
+                   "than the points the measurement holds (it is at least %.6e)\n",
+                   program, recorder->errors().hausdorff_lower_bound());
+    }
+  }
+  std::string csv_error;
+  if (csv.is_open()) csv_error = csv.commit();
+  const integrator_fields f = summary_fields(o, res, counts, recorder->h_min(),
+                                             recorder->h_max(), recorder->min_q());
+  std::printf(
+      "integrator=%s%s theta=%.17g gamma=%.17g h=%.17g T=%.17g status=%s steps=%ld "
+      "force_evaluations=%ld lcp_solves=%ld newton_iterations=%ld wall_s=%.6g "
+      "err_q_L1=%.6e err_q_inf=%.6e err_v_L1=%.6e err_v_inf=%.6e err_q_hausdorff=%.6e%s\n",
+      o.integrator.c_str(), f.head.c_str(), o.theta, o.gamma, o.h, o.T,
+      nsts::to_string(res.status), res.steps, res.work.force_evaluations, res.work.lcp_solves,
+      res.work.newton_iterations, wall, e.q_L1, e.q_uniform, e.v_L1, e.v_uniform, e.q_hausdorff,
+      f.tail.c_str());
+  return finish_run(program, o, res, csv_error);
 }
 
 /// Runs `body`: a nsts::invalid_argument (a parameter the scene, a stepper or the run rejects)

@@ -263,3 +263,58 @@ nsts_example_check(ball_csv_replaces_an_existing_file bouncing_ball 0
 nsts_example_check(ball_summary_write_error bouncing_ball 1
                    "bouncing_ball: writing the summary to standard output failed"
                    STDOUT_FILE /dev/full ARGS --h 0.0625)
+
+# multibody (the column of balls, the rocking block, the double pendulum against a wall): each
+# scene with a few integrators, a column of 20 balls, --rho reaching the contacts (ρ = 1 keeps
+# the pendulum's energy through its impacts), --help, the CSV (header, first row, then one row
+# per observed state: `rows` counts the header too), and bad input (exit 2 naming the flag and
+# the value, no CSV written).
+nsts_example_test(multibody_column_rk_moreau multibody 0
+                  "^scene=column n=5 integrator=rk-moreau tableau=radau5 C=1 .*status=success t_end=2 steps=200 .*energy0=.* energy=.* max_penetration=.* final_speed=.* critical_windows="
+                  --scene column --integrator rk-moreau --h 0.01 --T 2)
+nsts_example_test(multibody_column_default_moreau multibody 0
+                  "^scene=column n=5 integrator=moreau theta=0.5 .*status=success t_end=2 steps=200 "
+                  --h 0.01 --T 2)
+nsts_example_test(multibody_column_20_balls multibody 0
+                  "^scene=column n=20 integrator=he-rk-moreau tableau=rk4 .*status=success t_end=2 "
+                  --n 20 --integrator he-rk-moreau --h 0.01 --T 2)
+nsts_example_test(multibody_block_moreau multibody 0
+                  "^scene=block n=3 integrator=moreau .*status=success t_end=2 steps=200 "
+                  --scene block --integrator moreau --h 0.01 --T 2)
+nsts_example_test(multibody_block_adaptive_moreau multibody 0
+                  "^scene=block n=3 integrator=adaptive-moreau atol=.* guard=1 p=0 .*status=success .*h_max_used="
+                  --scene block --integrator adaptive-moreau --h 0.01 --T 2)
+nsts_example_test(multibody_double_pendulum_he_rk_moreau multibody 0
+                  "^scene=double-pendulum n=2 integrator=he-rk-moreau tableau=rk4 .*status=success t_end=2 steps=200 "
+                  --scene double-pendulum --integrator he-rk-moreau --h 0.01 --T 2)
+nsts_example_test(multibody_double_pendulum_projected multibody 0
+                  "^scene=double-pendulum n=2 integrator=moreau-projected .*status=success .*max_penetration=0\\.000000e\\+00 "
+                  --scene double-pendulum --integrator moreau-projected --h 0.01 --T 2)
+nsts_example_test(multibody_help multibody 0 "--scene.*--n.*--rho.*--integrator.*--csv" --help)
+nsts_example_test(multibody_csv multibody 0
+                  "status=success.*CSV t,q0,q1,q2,v0,v1,v2 0,0,0\\.51746876596837854,0\\.10000000000000001,0,0,0 rows 12"
+                  --scene block --h 0.1 --T 1 --csv multibody_block.csv)
+nsts_example_test(multibody_csv_column multibody 0
+                  "n=3 .*status=success.*CSV t,q0,q1,q2,v0,v1,v2 0,0\\.15000000000000002,0\\.40000000000000002,0\\.65000000000000013,0,0,0 rows 22"
+                  --n 3 --h 0.1 --T 2 --csv multibody_column.csv)
+nsts_example_test(multibody_bad_scene multibody 2 "--scene.*bogus" --scene bogus)
+nsts_example_test(multibody_bad_n multibody 2 "--n: 0 must be an integer in \\[1, 1000\\]" --n 0)
+nsts_example_test(multibody_n_not_integer multibody 2 "--n: 2\\.5 must be an integer" --n 2.5)
+nsts_example_test(multibody_n_without_column multibody 2 "--n: 3: only for --scene column"
+                  --n 3 --scene block)
+nsts_example_test(multibody_bad_rho multibody 2 "--rho: 2 must lie in \\[0, 1\\]" --rho 2)
+nsts_example_test(multibody_bad_h multibody 2 "--h: -1 must be > 0" --h -1)
+nsts_example_test(multibody_csv_not_created_by_bad_input multibody 2 "--n: 0 .*CSV absent"
+                  --n 0 --csv multibody_refused.csv)
+if(TARGET nsts::sundials)
+  nsts_example_test(multibody_double_pendulum_event_driven_elastic multibody 0
+                    "^scene=double-pendulum n=2 integrator=event-driven .*status=success .*energy0=-2\\.4045000000000001 energy=-2\\.404500.* impacts=3 "
+                    --scene double-pendulum --rho 1 --integrator event-driven --atol 1e-10
+                    --rtol 1e-10 --h 0.01 --T 2)
+  nsts_example_test(multibody_column_event_driven_heuristic multibody 0
+                    "^scene=column n=5 integrator=event-driven .*heuristic=1 .*status=success t_end=2 "
+                    --integrator event-driven --rest-heuristic --h 0.01 --T 2)
+  nsts_example_test(multibody_block_event_driven_accumulation multibody 1
+                    "status=event_accumulation .*integration stopped at t = 0\\.19[0-9]*: event_accumulation"
+                    --scene block --integrator event-driven --h 0.01 --T 2)
+endif()
