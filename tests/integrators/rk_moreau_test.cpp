@@ -36,6 +36,8 @@ TEST(RkMoreauParameters, EachInvalidValueIsRejectedByName) {
                  "projection_max_iterations");
   expect_invalid(make([](auto& p) { p.max_location_steps = 0; }), "max_location_steps");
   expect_invalid(make([](auto& p) { p.max_windows_per_step = 0; }), "max_windows_per_step");
+  expect_invalid(make([](auto& p) { p.max_force_evaluations_per_step = 0; }),
+                 "max_force_evaluations_per_step = 0");
   // The half-explicit stepper validates the same way.
   expect_invalid(
       [&] {
@@ -419,6 +421,34 @@ TEST(RkMoreauWindow, WindowLongerThanTheStepIsCappedAtTheStep) {
   check(nsts::rk_moreau<ball_model, nsts::radau_iia_5>(sc::make_bouncing_ball(), p), "radau5");
   check(nsts::half_explicit_rk_moreau<ball_model, nsts::classical_rk4>(sc::make_bouncing_ball(), p),
         "rk4");
+}
+
+// The work bound: a step that needs more force evaluations than
+// max_force_evaluations_per_step stops with work_limit_exceeded, the state and the contact set
+// as they were; the same step with the default bound succeeds.
+TEST(RkMoreauFailure, WorkBoundStopsTheStepAndLeavesTheStateUntouched) {
+  const auto ball = nsts::scenes::make_bouncing_ball();
+  auto x = nsts::scenes::bouncing_ball_initial_state();
+  x.q(0) = 0.01;
+  x.v(0) = -1.0;  // lands within the step: a trial, its location and a window
+  nsts::rk_moreau<ball_model, nsts::radau_iia_5> free_run(ball);
+  auto y = x;
+  const auto ok = free_run.step(y, 0.1);
+  ASSERT_TRUE(ok.ok()) << nsts::to_string(ok.status);
+  ASSERT_GT(ok.work.critical_windows, 0);
+  nsts::rk_moreau_parameters p;
+  p.max_force_evaluations_per_step = 1;  // exceeded by the trial step, before the location
+  nsts::rk_moreau<ball_model, nsts::radau_iia_5> bounded(ball, p);
+  const auto before = x;
+  const auto r = bounded.step(x, 0.1);
+  EXPECT_EQ(r.status, nsts::step_status::work_limit_exceeded);
+  EXPECT_EQ(x.t, before.t);
+  EXPECT_EQ(x.q, before.q);
+  EXPECT_EQ(x.v, before.v);
+  EXPECT_FALSE(bounded.closed_contacts().any());
+  EXPECT_GT(r.work.force_evaluations, 1);
+  EXPECT_LT(r.work.force_evaluations, ok.work.force_evaluations);
+  EXPECT_EQ(r.work.critical_windows, 0);
 }
 
 TEST(RkMoreauFailure, WindowCapFallsBackToOneMoreauStepAndSaysSo) {
