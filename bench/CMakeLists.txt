@@ -36,8 +36,8 @@ nsts_add_benchmark(lcp_bench SOURCES lcp_bench.cpp
 
 # Per-step cost of every stepper, the zero-overhead check against hand-written loops (their
 # header is shared with tests/perf, which checks that they compute what nsts computes), fixed
-# against dynamic sizes (docs/performance.md).
-nsts_add_benchmark(step_bench SOURCES step_bench.cpp)
+# against dynamic sizes (docs/performance.md), and the multibody scenes (scene_steps.cpp).
+nsts_add_benchmark(step_bench SOURCES step_bench.cpp scene_steps.cpp)
 target_include_directories(step_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/perf)
 
 # The chart script on hand-made benchmark JSON (bench/perf_charts_test.cmake): its charts and

@@ -30,6 +30,9 @@
 // backend (lemke_lcp<dynamic>), and with dynamic sizes and the fixed model's backend
 // (scalar_lcp, enumerative_lcp<3>). sizes/adaptive_<scene>/<fixed|dynamic>: adaptive_moreau
 // (h_max = 10 ms; 2048 accepted steps from the scene's start, h = 1/512 or 1/256 proposed).
+//
+// step/<method>/<column5|block|double_pendulum>/<start|rest>: the multibody scenes
+// (scene_steps.cpp).
 
 #include <benchmark/benchmark.h>
 
@@ -475,8 +478,11 @@ void register_all() {
 
 }  // namespace
 
+void register_scene_steps();  // scene_steps.cpp
+
 int main(int argc, char** argv) {
   register_all();
+  register_scene_steps();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
