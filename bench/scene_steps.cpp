@@ -7,7 +7,8 @@
 //   regimes: start (the scene's initial state: the column's balls falling apart, the block
 //     released on one corner, the pendulum swinging), rest (column and block: the state each
 //     stepper itself reaches after 3 s, every contact closed).
-//   methods: moreau (θ = 1/2), rk-moreau radau5, he-rk-moreau rk4, each at its defaults.
+//   methods: moreau_jean_theta=0.5, rk_moreau_radau5, half_explicit_rk4 (the names of
+//     step_bench.cpp), each at its defaults.
 
 #include <benchmark/benchmark.h>
 
@@ -17,6 +18,7 @@
 #include "nsts/scenes/ball_column.hpp"
 #include "nsts/scenes/double_pendulum_wall.hpp"
 #include "nsts/scenes/rocking_block.hpp"
+#include "step_timing.hpp"
 
 namespace {
 
@@ -41,31 +43,8 @@ void register_scene_step(const std::string& name, Make make, const nsts::state<N
       }
       x0.t = 0.0;
     }
-    nsts::work_counters work;
-    long steps = 0;
-    for (auto _ : st) {
-      nsts::state<N> x = x0;
-      for (int k = 0; k < sequence; ++k) {
-        const nsts::step_result r = s.step(x, h_step);
-        if (!r.ok()) {
-          st.SkipWithError(nsts::to_string(r.status));
-          return;
-        }
-        work += r.work;
-      }
-      steps += sequence;
-      benchmark::DoNotOptimize(x.q.data());
-      benchmark::ClobberMemory();
-    }
-    const auto per = [steps](long n) {
-      return static_cast<double>(n) / static_cast<double>(steps);
-    };
-    st.counters["force_evaluations_per_step"] = per(work.force_evaluations);
-    st.counters["lcp_solves_per_step"] = per(work.lcp_solves);
-    st.counters["newton_iterations_per_step"] = per(work.newton_iterations);
-    st.counters["rk_steps_per_step"] = per(work.rk_steps);
-    st.counters["time_per_step"] = benchmark::Counter(
-        static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    nsts_bench::time_steps(st, x0, sequence,
+                           [&](nsts::state<N>& x, int) { return s.step(x, h_step); });
   });
 }
 
@@ -77,9 +56,9 @@ void register_methods(const std::string& scene, const Model& model, const nsts::
     register_scene_step("step/" + method + "/" + scene + "/start", make, x0, false);
     if (has_rest) register_scene_step("step/" + method + "/" + scene + "/rest", make, x0, true);
   };
-  both("moreau", [model] { return nsts::moreau_jean<Model>(model); });
-  both("rk-moreau-radau5", [model] { return nsts::rk_moreau<Model, nsts::radau_iia_5>(model); });
-  both("he-rk-moreau-rk4",
+  both("moreau_jean_theta=0.5", [model] { return nsts::moreau_jean<Model>(model); });
+  both("rk_moreau_radau5", [model] { return nsts::rk_moreau<Model, nsts::radau_iia_5>(model); });
+  both("half_explicit_rk4",
        [model] { return nsts::half_explicit_rk_moreau<Model, nsts::classical_rk4>(model); });
 }
 

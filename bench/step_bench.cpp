@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "perf_scenes.hpp"
+#include "step_timing.hpp"
 
 namespace {
 
@@ -55,17 +56,7 @@ using nsts::dynamic;
 constexpr int sequence = 16;
 constexpr double h_step = 1e-3;
 
-void report_work(benchmark::State& st, const nsts::work_counters& w, long steps) {
-  const auto per = [steps](long n) { return static_cast<double>(n) / static_cast<double>(steps); };
-  st.counters["force_evaluations_per_step"] = per(w.force_evaluations);
-  st.counters["lcp_solves_per_step"] = per(w.lcp_solves);
-  st.counters["lcp_iterations_per_step"] = per(w.lcp_iterations);
-  st.counters["newton_iterations_per_step"] = per(w.newton_iterations);
-  st.counters["rk_steps_per_step"] = per(w.rk_steps);
-  st.counters["rejected_per_step"] = per(w.rejected_steps);
-  st.counters["time_per_step"] = benchmark::Counter(
-      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
+using nsts_bench::report_work;
 
 enum class regime { free_flight, impact, contact };
 
@@ -123,24 +114,11 @@ void register_step(const std::string& method, const std::string& scene, regime r
       }
       st.counters["end_speed"] = std::abs(x.v(0));
     }
-    nsts::work_counters work;
-    long steps = 0;
-    for (auto _ : st) {
-      nsts::state<1> x = x0;
-      double h = h_step;
-      for (int k = 0; k < sequence; ++k) {
-        const nsts::step_result r = nsts_perf::take_step(s, x, h);
-        if (!r.ok()) {
-          st.SkipWithError(nsts::to_string(r.status));
-          return;
-        }
-        work += r.work;
-      }
-      steps += sequence;
-      benchmark::DoNotOptimize(x.q.data());
-      benchmark::ClobberMemory();
-    }
-    report_work(st, work, steps);
+    double h = h_step;  // adaptive: the first proposal, then the stepper's
+    nsts_bench::time_steps(st, x0, sequence, [&](nsts::state<1>& x, int k) {
+      if (k == 0) h = h_step;
+      return nsts_perf::take_step(s, x, h);
+    });
   });
 }
 
@@ -342,25 +320,11 @@ template <class Make, int N>
 void register_sizes(const std::string& name, Make make, const nsts::state<N>& x0, double h) {
   benchmark::RegisterBenchmark(("sizes/" + name).c_str(), [=](benchmark::State& st) {
     auto stepper = make();
-    nsts::work_counters work;
-    long steps = 0;
-    nsts::state<N> x = x0;
-    for (auto _ : st) {
-      x = x0;  // same size: an assignment, no allocation
-      double hk = h;  // adaptive: the first proposal, then the stepper's
-      for (int k = 0; k < trajectory_steps; ++k) {
-        const nsts::step_result r = nsts_perf::take_step(stepper, x, hk);
-        if (!r.ok()) {
-          st.SkipWithError(nsts::to_string(r.status));
-          return;
-        }
-        work += r.work;
-      }
-      steps += trajectory_steps;
-      benchmark::DoNotOptimize(x.q.data());
-      benchmark::ClobberMemory();
-    }
-    report_work(st, work, steps);
+    double hk = h;  // adaptive: the first proposal, then the stepper's
+    nsts_bench::time_steps(st, x0, trajectory_steps, [&](nsts::state<N>& x, int k) {
+      if (k == 0) hk = h;
+      return nsts_perf::take_step(stepper, x, hk);
+    });
   });
 }
 
