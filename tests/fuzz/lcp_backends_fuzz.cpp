@@ -7,9 +7,10 @@
 //   range (tolerance in [0, 1), (0, 1) for block pivoting; ω in (0, 2) for PSOR);
 // - every `solved` is a solution: w = Mz + q recomputed in long double, and with
 //   t = tol · ‖q‖∞ (tol when q = 0), zᵢ ≥ −t, wᵢ ≥ −t and |min(zᵢ, wᵢ)| ≤ t + δᵢ for every i,
-//   where δᵢ = 2(n + 1)ε(|qᵢ| + Σⱼ |Mᵢⱼ||zⱼ|) bounds the rounding of the backend's own
-//   evaluation of wᵢ in double (it decides in double; without δ a tolerance of 0 could not be
-//   checked).
+//   where δᵢ = 2(n + 1)ε(|qᵢ| + Σⱼ |Mᵢⱼ||zⱼ|) + (n + 1)η bounds the rounding of the backend's
+//   own evaluation of wᵢ in double (it decides in double; without δ a tolerance of 0 could not
+//   be checked), η the smallest subnormal: a product below it underflows to 0 in double, so a
+//   wᵢ of 4e-325 (M = 2.3e-304 times z = 1.8e-21) is 0 to the backend and to any double code.
 //
 // Input layout: byte 0 gives n = 1 + b % 8; byte 1 the tolerance, byte 2 the warm start and
 // PSOR's ω; then n² entries of M (row-major) and n of q, each one selector byte followed by
@@ -73,13 +74,14 @@ void check_solution(const char* backend, const Eigen::MatrixXd& M, const Eigen::
   for (Eigen::Index i = 0; i < n; ++i) qmax = std::fmax(qmax, std::fabs((long double)q(i)));
   const long double t = static_cast<long double>(tol) * (qmax > 0.0L ? qmax : 1.0L);
   const long double eps = std::numeric_limits<double>::epsilon();
+  const long double eta = std::numeric_limits<double>::denorm_min();
   for (Eigen::Index i = 0; i < n; ++i) {
     long double w = q(i), s = std::fabs((long double)q(i));
     for (Eigen::Index j = 0; j < n; ++j) {
       w += (long double)M(i, j) * (long double)z(j);
       s += std::fabs((long double)M(i, j) * (long double)z(j));
     }
-    const long double slack = t + 2.0L * (n + 1) * eps * s;
+    const long double slack = t + 2.0L * (n + 1) * eps * s + (n + 1) * eta;
     if (z(i) < -slack) fail(backend, "solved, but z_i < -t", tol, i, z(i));
     if (w < -slack) fail(backend, "solved, but w_i < -t", tol, i, static_cast<double>(w));
     if (std::fabs(std::fmin((long double)z(i), w)) > slack) {
