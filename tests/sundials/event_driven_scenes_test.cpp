@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "nsts/scenes/ball_column.hpp"
@@ -80,6 +81,38 @@ TEST(EventDrivenScenes, ColumnStopsAtAnAccumulationOrRestsWithTheHeuristic) {
   expect_accumulation_or_rest("column", scenes::make_ball_column<5>(p),
                               scenes::ball_column_initial_state<5>(p), 3.0,
                               scenes::ball_column_static_multipliers<5>(p));
+}
+
+// At tight tolerances the column's ball–ball bounces get tiny: ball 1 leaves ball 0 (resting on
+// the ground) with U⁺ = 6e-8 at t = 0.21306 (rtol = atol = 1e-8). Their free relative
+// acceleration is 0 (both fall at −g when free), but ball 1 falls back onto ball 0 at −g. Judged
+// by the free acceleration the bounce escaped the resolution guard and the first-step cap, CVODE
+// stepped over its landing and the balls sank through each other: 40 m at T, with status
+// success. Checked at every output time: no gap below −1e-12 (the root location's accuracy, a
+// few 1e-13 at these speeds); at T, rest with the exact multipliers.
+TEST(EventDrivenScenes, ColumnNeverSinksThroughAContactAtTightTolerances) {
+  const scenes::ball_column_parameters p;
+  const auto model = scenes::make_ball_column<5>(p);
+  const auto exact = scenes::ball_column_static_multipliers<5>(p);
+  for (const double tol : {1e-8, 1e-10, 1e-12}) {
+    SCOPED_TRACE(tol);
+    event_driven_parameters ep;
+    ep.rtol = tol;
+    ep.atol = tol;
+    ep.rest_heuristic = true;
+    event_driven<scenes::ball_column_model<5>> s(model, ep);
+    auto x = scenes::ball_column_initial_state<5>(p);
+    double min_gap = 0.0;
+    const auto res = nsts::integrate_event_driven(s, x, 3.0, 0x1p-10, [&](const auto& y) {
+      min_gap = std::min(min_gap, model.constraints().gap(y.q).minCoeff());
+    });
+    std::printf("[column, rtol = atol = %.0e] %s, %ld events, min gap %.2e\n", tol,
+                nsts::to_string(res.status), s.events(), min_gap);
+    ASSERT_EQ(res.status, step_status::success);
+    EXPECT_GE(min_gap, -1e-12);
+    EXPECT_LE(x.v.lpNorm<Eigen::Infinity>(), 1e-8);
+    EXPECT_LE((s.multiplier() - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff(), 1e-8);
+  }
 }
 
 // The block rocks on one corner, then the other, and rests flat with m g / 2 per corner.

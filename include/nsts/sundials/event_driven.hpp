@@ -73,10 +73,12 @@ struct event_driven_parameters {
   /// its accuracy.
   int accumulation_events = 4;
   /// ≥ 0, in units of `atol`: the resolution guard. An impact after which a contact bounces
-  /// off with U⁺ > 0 under a free acceleration a < 0 towards the constraint, with a ballistic
-  /// height U⁺²/(2|a|) below min_bounce_height·atol, trips the guard at once: CVODE's local
-  /// errors are of that size, so the next flight is noise (its numerical gap dips through 0
-  /// early or never comes back above it: a missed landing). For a geometric accumulation
+  /// off with U⁺ > 0 under a held acceleration a_h < 0 towards the constraint (a + Wλ, λ the
+  /// acceleration-level multipliers of the contacts that stay closed: a ball bouncing on one
+  /// resting on the ground falls back at −g although its free relative acceleration is 0), with
+  /// a ballistic height U⁺²/(2|a_h|) below min_bounce_height·atol, trips the guard at once:
+  /// CVODE's local errors are of that size, so the next flight is noise (its numerical gap dips
+  /// through 0 early or never comes back above it: a missed landing). For a geometric accumulation
   /// (ball: |a| = |f|, r = ρ) the run therefore stops at most 2U⁺/(|a|(1 − r)), U⁺ ≤
   /// √(2|a|·min_bounce_height·atol), before the accumulation time of the computed impacts.
   /// 0 turns this guard off.
@@ -118,7 +120,8 @@ struct event_driven_parameters {
 ///     closed ∪ event contacts with U⁺ ≤ ε_U), projection of (q, v) onto g_I = 0, U_I = 0 for
 ///     the new closed set (rk_model_ops::project), and CVodeReInit at (t*, q, v⁺). After an
 ///     impact the first CVODE step is capped at a quarter of the shortest bounce's ballistic
-///     flight U⁺/(2|a|), so that the next landing cannot hide inside one step.
+///     flight U⁺/(2|a_h|), a_h the held acceleration of event_driven_parameters::
+///     min_bounce_height, so that the next landing cannot hide inside one step.
 ///
 /// The state at the start of a run (or whenever `advance_to` receives a state other than the
 /// one it returned last) is resolved the same way: contacts with g ≤ 64ε·max(1, ‖q‖∞) are the
@@ -135,8 +138,9 @@ struct event_driven_parameters {
 /// output: it steps past t_out and interpolates, so output times neither constrain the steps
 /// nor cost evaluations); consecutive calls continue one CVODE integration. With a stop time
 /// (integrate_event_driven sets T) the steps do not depend on the output times at all; without
-/// one, CVODE's first step after an event is bounded by the distance to the next t_out. `set_stop_time(T)` forbids stepping past T
-/// (CVodeSetStopTime), for forces undefined beyond. Drive it with integrate_event_driven.
+/// one, CVODE's first step after an event is bounded by the distance to the next t_out.
+/// `set_stop_time(T)` forbids stepping past T (CVodeSetStopTime), for forces undefined beyond.
+/// Drive it with integrate_event_driven.
 ///
 /// Work (step_result::work, per call): `force_evaluations` counts every evaluation of
 /// force(t, q, v): CVODE's right-hand side calls (CVodeGetNumRhsEvals), those of its
@@ -593,16 +597,24 @@ class event_driven {
       if (impact_set(k) && Up(k) <= eps_u(k)) candidate(k) = true;
     }
     contact_mask closed_new = closed_;
-    step_status st = close_contacts(candidate, W, a, closed_new);
+    cvec lambda = cvec::Zero(m);
+    step_status st = close_contacts(candidate, W, a, closed_new, lambda);
     if (st != step_status::success) return st;
+    // Each contact's relative acceleration with the candidates' multipliers acting: the scale
+    // of a bounce. The free one can be 0 where the held one is not: two balls of a column both
+    // fall at −g, but the upper one accelerates at −g towards the lower once the ground holds
+    // that. A bounce judged by the free 0 escaped the resolution guard and the first-step cap,
+    // and its flight, far below CVODE's accuracy, ended in a missed root.
+    const cvec a_held = a + W * lambda;
     // The guards (see event_driven_parameters).
     if (counts_as_event) {
       bool trip = events_ > p_.max_events;
       for (Eigen::Index k = 0; k < m; ++k) {
-        if (!bounced || closed_new(k) || !impact_set(k) || !(Up(k) > 0.0) || !(a(k) < 0.0)) {
+        if (!bounced || closed_new(k) || !impact_set(k) || !(Up(k) > 0.0) ||
+            !(a_held(k) < 0.0)) {
           continue;
         }
-        if (Up(k) * Up(k) / (-2.0 * a(k)) < p_.min_bounce_height * p_.atol) trip = true;
+        if (Up(k) * Up(k) / (-2.0 * a_held(k)) < p_.min_bounce_height * p_.atol) trip = true;
       }
       const bool changed = bounced || (closed_new != closed_).any();
       const bool is_short =
@@ -614,7 +626,8 @@ class event_driven {
         bool rescued = false;
         if (p_.rest_heuristic && events_ <= p_.max_events) {
           contact_mask closed_heur = closed_new;
-          st = close_contacts(closed_new || impact_set, W, a, closed_heur);
+          cvec lambda_heur = cvec::Zero(m);
+          st = close_contacts(closed_new || impact_set, W, a, closed_heur, lambda_heur);
           if (st != step_status::success) return st;
           if ((closed_heur && !closed_new).any()) {
             closed_new = closed_heur;
@@ -623,24 +636,24 @@ class event_driven {
           }
         }
         if (!rescued) {
-          st = commit(s, closed_new, bounced, Up, a);
+          st = commit(s, closed_new, bounced, Up, a_held);
           return st != step_status::success ? st : step_status::event_accumulation;
         }
       }
     }
-    return commit(s, closed_new, bounced, Up, a);
+    return commit(s, closed_new, bounced, Up, a_held);
   }
 
   // Acceleration-level LCP 0 ≤ W λ + a ⊥ λ ≥ 0 on `candidate`: closed = the candidates it
-  // keeps with λ > ε_λ.
+  // keeps with λ > ε_λ; z = its λ (0 off the candidates).
   template <class MatW, class MaskC>
   step_status close_contacts(const MaskC& candidate, const MatW& W, const cvec& a,
-                             contact_mask& closed) {
+                             contact_mask& closed, cvec& z) {
     const Eigen::Index m = ops_.contacts();
     closed.setConstant(m, false);
+    z.setZero(m);
     const contact_mask cand = candidate;
     if (!cand.any()) return step_status::success;
-    cvec z = cvec::Zero(m);
     int count = 0;
     if (!detail::solve_active_lcp<max_active>(backend_, W, a, cand, z, own_, count)) {
       return step_status::lcp_failed;
@@ -655,7 +668,8 @@ class event_driven {
   }
 
   // Installs the resolved state: projection onto the closed set, the first-step cap after a
-  // bounce (a quarter of the shortest ballistic flight U⁺/(2|a|)), and the multipliers.
+  // bounce (a quarter of the shortest ballistic flight U⁺/(2|a|), a the held acceleration),
+  // and the multipliers.
   step_status commit(state_type& s, const contact_mask& closed, bool bounced, const cvec& Up,
                      const cvec& a) {
     const index_list idx = ops_type::indices(closed);
