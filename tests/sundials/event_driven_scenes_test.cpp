@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "nsts/integrate/integrate_const.hpp"
+#include "nsts/integrate/observers.hpp"
+#include "nsts/integrators/rk_moreau.hpp"
 #include "nsts/scenes/ball_column.hpp"
 #include "nsts/scenes/double_pendulum_wall.hpp"
 #include "nsts/scenes/rocking_block.hpp"
@@ -113,6 +116,50 @@ TEST(EventDrivenScenes, ColumnNeverSinksThroughAContactAtTightTolerances) {
     EXPECT_LE(x.v.lpNorm<Eigen::Infinity>(), 1e-8);
     EXPECT_LE((s.multiplier() - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff(), 1e-8);
   }
+}
+
+// A third method family for the references of the order tests (tests/scenes/scene_order_test.cpp,
+// Radau IIA 5's hybrid at h = 2^-14, checked there against half-explicit Dormand–Prince 5):
+// CVODE's BDF with root finding and one impact at a time converges to it as its tolerance
+// shrinks, on the double pendulum (T = 2) and through the column's cascade, accumulations and
+// rest (T = 3, rest heuristic). Measured: max |q − q_ref| on the output grid 2^-10 = 3.8e-7,
+// 1.6e-8, 4.1e-10 (pendulum) and 1.3e-6, 1.9e-8, 2.8e-10 (column) at rtol = atol = 1e-8, 1e-10,
+// 1e-12; required ≤ 1000 · tol.
+template <class Model>
+void expect_converges_to_the_radau_reference(const char* scene, const Model& model,
+                                             const nsts::state<Model::dofs_at_compile_time>& x0,
+                                             double T, bool heuristic) {
+  constexpr int N = Model::dofs_at_compile_time;
+  const double h_ref = 0x1p-14, h_out = 0x1p-10;
+  nsts::rk_moreau<Model, nsts::radau_iia_5> radau(model);
+  auto xr = x0;
+  nsts::trajectory<N> ref;
+  ASSERT_EQ(nsts::integrate_const(radau, xr, T, h_ref, ref).status, step_status::success);
+  for (const double tol : {1e-8, 1e-10, 1e-12}) {
+    event_driven_parameters ep;
+    ep.rtol = tol;
+    ep.atol = tol;
+    ep.rest_heuristic = heuristic;
+    event_driven<Model> s(model, ep);
+    auto x = x0;
+    nsts::trajectory<N> out;
+    ASSERT_EQ(nsts::integrate_event_driven(s, x, T, h_out, out).status, step_status::success);
+    double d = 0.0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      d = std::max(d, (out.positions()[i] - ref.positions()[16 * i]).cwiseAbs().maxCoeff());
+    }
+    std::printf("[%s, rtol = atol = %.0e] max |q - q_radau| = %.2e\n", scene, tol, d);
+    EXPECT_LE(d, 1000.0 * tol) << scene << ", tol " << tol;
+  }
+}
+
+TEST(EventDrivenScenes, ConvergesToTheRadauReferenceOfTheOrderTests) {
+  expect_converges_to_the_radau_reference("double pendulum", scenes::make_double_pendulum_wall(),
+                                          scenes::double_pendulum_wall_initial_state(), 2.0,
+                                          false);
+  const scenes::ball_column_parameters p;
+  expect_converges_to_the_radau_reference("column", scenes::make_ball_column<5>(p),
+                                          scenes::ball_column_initial_state<5>(p), 3.0, true);
 }
 
 // The block rocks on one corner, then the other, and rests flat with m g / 2 per corner.
