@@ -49,6 +49,7 @@
 #include <nsts/norms/grid_norms.hpp>
 #include <nsts/norms/hausdorff.hpp>
 #include <nsts/norms/order_fit.hpp>
+#include <nsts/norms/reference_errors.hpp>
 #include <nsts/norms/solution_errors.hpp>
 
 #include <nsts/scenes/bouncing_ball.hpp>

@@ -45,9 +45,8 @@
 #include "nsts/integrators/moreau_jean.hpp"
 #include "nsts/integrators/moreau_jean_projected.hpp"
 #include "nsts/integrators/rk_moreau.hpp"
-#include "nsts/norms/grid_norms.hpp"
-#include "nsts/norms/hausdorff.hpp"
 #include "nsts/norms/order_fit.hpp"
+#include "nsts/norms/reference_errors.hpp"
 #include "nsts/scenes/ball_column.hpp"
 #include "nsts/scenes/double_pendulum_wall.hpp"
 
@@ -86,42 +85,12 @@ enum norm : std::size_t { q_L1, v_L1, q_hausdorff, v_hausdorff, norms };
 const char* const norm_names[norms] = {"q L1", "v L1", "q Hausdorff", "v Hausdorff"};
 using errors = std::array<double, norms>;
 
-/// Hausdorff distance between the filled-in graphs of two vector grid functions on the grid t,
-/// the largest over the coordinates.
-template <int N>
-double hausdorff(const std::vector<double>& t, const std::vector<nsts::vector<N>>& a,
-                 const std::vector<nsts::vector<N>>& b) {
-  double d = 0.0;
-  std::vector<double> xa(t.size()), xb(t.size());
-  for (Eigen::Index c = 0; c < a.front().size(); ++c) {
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      xa[i] = a[i](c);
-      xb[i] = b[i](c);
-    }
-    d = std::max(d, nsts::hausdorff_distance(nsts::grid_graph(t, xa), nsts::grid_graph(t, xb)));
-  }
-  return d;
-}
-
 /// The errors of `a` against `ref` on a's grid (its step a multiple of ref's).
 template <int N>
 errors measure(const grid_run<N>& a, const grid_run<N>& ref) {
-  const double h = a.t[1] - a.t[0];
-  const auto stride = static_cast<std::size_t>(std::lround(h / (ref.t[1] - ref.t[0])));
-  std::vector<nsts::vector<N>> rq, rv;
-  std::vector<Eigen::VectorXd> eq, ev;
-  for (std::size_t i = 0; i < a.t.size(); ++i) {
-    rq.push_back(ref.q[i * stride]);
-    rv.push_back(ref.v[i * stride]);
-    eq.emplace_back(a.q[i] - rq.back());
-    ev.emplace_back(a.v[i] - rv.back());
-  }
-  errors e;
-  e[q_L1] = nsts::grid_lp_norm(a.t, eq, 1.0);
-  e[v_L1] = nsts::grid_lp_norm(a.t, ev, 1.0);
-  e[q_hausdorff] = hausdorff(a.t, a.q, rq);
-  e[v_hausdorff] = hausdorff(a.t, a.v, rv);
-  return e;
+  const nsts::reference_errors e =
+      nsts::measure_against_reference(a.t, a.q, a.v, ref.t, ref.q, ref.v);
+  return {e.q_L1, e.v_L1, e.q_hausdorff, e.v_hausdorff};
 }
 
 /// A scene: its model, initial state, horizon, and the reference with its floors.
