@@ -306,6 +306,44 @@ nsts_example_test(multibody_bad_rho multibody 2 "--rho: 2 must lie in \\[0, 1\\]
 nsts_example_test(multibody_bad_h multibody 2 "--h: -1 must be > 0" --h -1)
 nsts_example_test(multibody_csv_not_created_by_bad_input multibody 2 "--n: 0 .*CSV absent"
                   --n 0 --csv multibody_refused.csv)
+# --reference: a reference run writes its CSV (fixture), then the errors against it. The run
+# that repeats the reference exactly measures 0 in every norm; a coarser one measures errors;
+# runs off its grid, beyond its end, adaptive or of another scene are refused (exit 2).
+nsts_example_test(multibody_reference_written multibody 0 "status=success.*rows 1026"
+                  --scene double-pendulum --integrator rk-moreau --h 0.0009765625 --T 1
+                  --csv multibody_pendulum_reference.csv)
+nsts_example_test(multibody_reference_self multibody 0
+                  "err_q_L1=0\\.000000e\\+00 err_v_L1=0\\.000000e\\+00 err_q_hausdorff=0\\.000000e\\+00 err_v_hausdorff=0\\.000000e\\+00"
+                  --scene double-pendulum --integrator rk-moreau --h 0.0009765625 --T 1
+                  --reference multibody_pendulum_reference.csv)
+nsts_example_test(multibody_reference_errors multibody 0
+                  "status=success .*err_q_L1=[1-9]\\.[0-9]*e-0[1-3] err_v_L1=[1-9]"
+                  --scene double-pendulum --h 0.0078125 --T 1
+                  --reference multibody_pendulum_reference.csv)
+nsts_example_test(multibody_reference_off_grid multibody 2
+                  "--h = 0\\.001: must be a multiple of the reference's spacing 0\\.0009765625"
+                  --scene double-pendulum --h 0.001 --T 1
+                  --reference multibody_pendulum_reference.csv)
+nsts_example_test(multibody_reference_too_short multibody 2
+                  "--T = 2: must be at most the reference's end 1"
+                  --scene double-pendulum --h 0.0078125 --T 2
+                  --reference multibody_pendulum_reference.csv)
+nsts_example_test(multibody_reference_adaptive multibody 2
+                  "--reference: needs a run on a grid .* not --integrator adaptive-moreau"
+                  --scene double-pendulum --integrator adaptive-moreau --T 1
+                  --reference multibody_pendulum_reference.csv)
+nsts_example_test(multibody_reference_other_scene multibody 2
+                  "--reference = multibody_pendulum_reference\\.csv: header 't,q0,q1,v0,v1', expected 't,q0,q1,q2,v0,v1,v2'"
+                  --scene block --h 0.0078125 --T 1 --reference multibody_pendulum_reference.csv)
+nsts_example_test(multibody_reference_missing multibody 2
+                  "--reference = no_such_file\\.csv: cannot be opened"
+                  --scene double-pendulum --T 1 --reference no_such_file.csv)
+set_tests_properties(example.multibody_reference_written PROPERTIES
+                     FIXTURES_SETUP multibody_reference)
+set_tests_properties(example.multibody_reference_self example.multibody_reference_errors
+                     example.multibody_reference_off_grid example.multibody_reference_too_short
+                     example.multibody_reference_adaptive example.multibody_reference_other_scene
+                     PROPERTIES FIXTURES_REQUIRED multibody_reference)
 if(TARGET nsts::sundials)
   nsts_example_test(multibody_double_pendulum_event_driven_elastic multibody 0
                     "^scene=double-pendulum n=2 integrator=event-driven .*status=success .*energy0=-2\\.4045000000000001 energy=-2\\.404500.* impacts=3 "
