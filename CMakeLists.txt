@@ -177,7 +177,8 @@ endif()
 # The main job (`cmake --workflow --preset main`): build the examples, then let
 # bench/order_table.py run them and print the order table, and bench/precision_work.py +
 # bench/precision_charts.py sweep every integrator and draw the precision-work charts.
-if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET linear_oscillator)
+if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET linear_oscillator
+   AND TARGET multibody)
   # After the order table: the precision-work sweep of every integrator (about 2 minutes on
   # 2 cores; CSV and JSON in <build>/precision_work/), then its charts (docs/figures/*.png) and
   # the generated report docs/results.md, whose tables precision_charts.py prints.
@@ -210,5 +211,5 @@ if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET
               "main-job: no python3 found; run tools/setup or set NSTS_PYTHON3"
       COMMAND "${CMAKE_COMMAND}" -E false)
   endif()
-  add_dependencies(main-job bouncing_ball linear_oscillator)
+  add_dependencies(main-job bouncing_ball linear_oscillator multibody)
 endif()

@@ -185,6 +185,12 @@ def failures(m):
                      for st, ps in by_status.items())
 
 
+def scene_T(meta, scene_key):
+    """The horizon of a scene: meta["T"] per scene (a single number in older sweeps)."""
+    T = meta.get("T", 5.0)
+    return T.get(scene_key, 5.0) if isinstance(T, dict) else T
+
+
 def precision_chart(scene_key, scene, xkey, xlabel, path, meta):
     st = styles(scene["methods"])
     fig, ax = plt.subplots(figsize=(11.5, 7))
@@ -225,7 +231,7 @@ def precision_chart(scene_key, scene, xkey, xlabel, path, meta):
     ax.set_ylabel("error of q, L1 norm over [0, T]")
     ax.set_title(f"{scene['title']}: precision against "
                  f"{'work' if xkey == 'force_evaluations' else 'wall time'}"
-                 f" (T = {meta.get('T', 5):g})")
+                 f" (T = {scene_T(meta, scene_key):g})")
     ax.grid(True, which="major", color="0.85", linewidth=0.6)
     label = f"failed run (status ≠ success): {n_fail}"
     if clamped:
@@ -402,7 +408,16 @@ def main():
                      for x in meta.get("later_sweeps", []))
            + ". Do not edit: rerun `cmake --workflow --preset main`._", "",
            "Every number below comes from the example programs' summary lines "
-           "(`bouncing_ball`, `linear_oscillator`), T = 5, against the exact solutions. "
+           "(`bouncing_ball`, `linear_oscillator`: T = 5, against the exact solutions"
+           + (f"; `multibody`: the double pendulum against a wall (T = 2) and the column of "
+              f"five balls (T = 3), against a reference run, Radau IIA 5's hybrid at h = "
+              f"{fmt_param('h', meta['reference_h'])} (`multibody --reference`, on each run's "
+              f"grid: {fmt_param('h', meta['reference_h'])} ≤ h ≤ "
+              f"{fmt_param('h', meta.get('reference_h_max', 0.125))}, coarser grids sampling "
+              "the column only at rest; no adaptive runs; the reference is checked "
+              "against a second method family and the event-driven integrator in "
+              "tests/scenes/scene_order_test.cpp and tests/sundials, docs/rk_moreau.md)"
+              if meta.get("reference_h") else "") + "). "
            "Error = L1 norm of the error of q on the grid. Constant-step methods are swept "
            "over h = 2⁻ᵏ, the adaptive (and event-driven) ones over tol = atol = rtol = 10⁻ᵏ "
            f"(adaptive Moreau starts from h₀ = {fmt_param('h', meta.get('adaptive_h0', 2.0**-10))}"
@@ -422,9 +437,13 @@ def main():
            f"- **wall time**: {meta.get('wall_time', 'the examples wall_s')}.",
            "- **failed runs**: runs whose status is not `success` (kept in the sweep, drawn as "
            "red crosses).", ""]
-    # The sweep of each method, from the data (the same in every scene).
+    # The sweep of each method, from the data (the same in every scene with an exact solution;
+    # the multibody scenes keep the steps on their reference's grid).
     sweeps = collections.OrderedDict()
-    for sc in scenes.values():
+    exact = [sc for key, sc in scenes.items()
+             if not any(s.get("key") == key and s.get("reference")
+                        for s in meta.get("scenes", []))]
+    for sc in exact or scenes.values():
         for name, m in sc["methods"].items():
             if name not in sweeps:
                 ps = [r["param"] for r in m["runs"]]

@@ -1,14 +1,23 @@
 #!/usr/bin/env python3
-"""Precision-work sweep: every integrator of the examples on the three academic scenes, over
-step sizes (constant-step methods) or tolerances (adaptive and event-driven methods).
+"""Precision-work sweep: every integrator of the examples on the three academic scenes and two
+multibody scenes, over step sizes (constant-step methods) or tolerances (adaptive and
+event-driven methods).
 
-Drives the example programs (bouncing_ball, linear_oscillator) through their documented command
-line and parses their one-line `key=value` summary, so every number is what a user running the
-examples gets. Per run it records the method, scene, parameter (h or tol), status and exit
-code, the errors of q (L1, uniform, Hausdorff) and v (L1, uniform) against the exact solution,
-force evaluations, LCP solves, steps, and the wall time of the integration (the examples'
-`wall_s`, median of 3 repeats for runs under 1 s of process time, 1 repeat above). Failed runs
-are kept with their status. Standard library only.
+Drives the example programs (bouncing_ball, linear_oscillator, multibody) through their
+documented command line and parses their one-line `key=value` summary, so every number is what
+a user running the examples gets. Per run it records the method, scene, parameter (h or tol),
+status and exit code, the errors of q (L1, uniform, Hausdorff) and v (L1, uniform, Hausdorff)
+against the exact solution, force evaluations, LCP solves, steps, and the wall time of the
+integration (the examples' `wall_s`, median of 3 repeats for runs under 1 s of process time, 1
+repeat above). Failed runs are kept with their status. Standard library only.
+
+The multibody scenes (the double pendulum against a wall, the column of five balls) have no
+exact solution: the sweep first writes a reference run (Radau IIA 5's hybrid at h = 2^-14,
+`multibody --csv`, checked in tests/scenes/scene_order_test.cpp against a second method family
+and the event-driven integrator), and each run measures itself against it (`multibody
+--reference`, on the run's grid). So their runs are on the reference's grid, 2^-14 ≤ h ≤ 2^-3
+(coarser grids sample the column only at rest), and there are no adaptive Moreau runs (no
+grid).
 
     precision_work.py [--bin-dir DIR] [--out DIR] [--quick] [--jobs N] [--repeats N]
                       [--only REGEX] [--timeout S]
@@ -36,15 +45,28 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 SCENES = [
-    # key, title, program, extra arguments
-    ("ball", "bouncing ball", "bouncing_ball", []),
-    ("oscillator", "impacting oscillator (f = 0)", "linear_oscillator", []),
-    ("loaded_oscillator", "loaded oscillator (f = -1)", "linear_oscillator", ["--f", "-1"]),
+    # key, title, program, extra arguments, T, measured against a reference run
+    ("ball", "bouncing ball", "bouncing_ball", [], 5.0, False),
+    ("oscillator", "impacting oscillator (f = 0)", "linear_oscillator", [], 5.0, False),
+    ("loaded_oscillator", "loaded oscillator (f = -1)", "linear_oscillator", ["--f", "-1"], 5.0,
+     False),
+    ("pendulum", "double pendulum against a wall (against a reference run)", "multibody",
+     ["--scene", "double-pendulum"], 2.0, True),
+    ("column", "column of five balls (against a reference run)", "multibody",
+     ["--scene", "column"], 3.0, True),
 ]
+
+# The reference run of the multibody scenes: Radau IIA 5's hybrid at h = 2^-REFERENCE_K. Their
+# runs take h in [2^-REFERENCE_K, 2^-3]: the errors are measured on each run's grid, and a
+# coarser grid samples the column only after t ≈ 0.4, where it rests (round-off errors, whatever
+# the method did in between).
+REFERENCE_K = 14
+REFERENCE_H_MAX = 2.0 ** -3
+REFERENCE_ARGS = ["--integrator", "rk-moreau", "--tableau", "radau5"]
 
 # Result fields copied from the summary line (numbers), in the CSV's column order.
 NUM_FIELDS = ["err_q_L1", "err_q_inf", "err_v_L1", "err_v_inf", "err_q_hausdorff",
-              "force_evaluations", "lcp_solves", "steps", "newton_iterations"]
+              "err_v_hausdorff", "force_evaluations", "lcp_solves", "steps", "newton_iterations"]
 COUNT_FIELDS = {"force_evaluations", "lcp_solves", "steps", "newton_iterations"}
 CSV_FIELDS = (["method", "family", "scene", "param_name", "param", "status", "exit_code"]
               + NUM_FIELDS + ["wall_s", "wall_s_repeats", "process_s", "repeats", "command"])
@@ -63,10 +85,22 @@ def tol_points(emin, emax):
     return [10.0 ** -e for e in range(emin, emax + 1)]
 
 
-def methods(help_text):
+def methods(help_text, on_reference=False):
     """The method table: (label, family, integrator args, param name, full sweep).
 
-    help_text: the examples' --help output, to detect the optional integrators and flags."""
+    help_text: the examples' --help output, to detect the optional integrators and flags.
+    on_reference: a scene measured against a reference run: steps on its grid, 2^-REFERENCE_K
+    ≤ h ≤ REFERENCE_H_MAX, no adaptive Moreau."""
+    m = method_table(help_text)
+    if not on_reference:
+        return m
+    return [(label, family, args, pname,
+             [p for p in points
+              if pname != "h" or 2.0 ** -REFERENCE_K <= p <= REFERENCE_H_MAX])
+            for label, family, args, pname, points in m if family != "adaptive"]
+
+
+def method_table(help_text):
     m = []
     moreau_h = h_points(4, 16)   # 2^-4 .. 2^-16: the finest runs dominate the sweep's time
     m.append(("moreau θ=1/2", "moreau", ["--integrator", "moreau", "--theta", "0.5",
@@ -269,7 +303,7 @@ def main():
 
     programs = {}
     helps = {}
-    for _, _, prog, _ in SCENES:
+    for _, _, prog, _, _, _ in SCENES:
         path = os.path.join(a.bin_dir, prog)
         if not (os.path.isfile(path) and os.access(path, os.X_OK)):
             print(f"precision_work.py: {path}: no such example program (build it first)",
@@ -278,9 +312,25 @@ def main():
         programs[prog] = path
         helps[prog] = subprocess.run([path, "--help"], capture_output=True, text=True).stdout
 
+    os.makedirs(a.out, exist_ok=True)
+    references = {}
+    for scene, _, prog, extra, T, on_reference in SCENES:
+        if not on_reference:
+            continue
+        path = os.path.join(a.out, f"reference_{scene}.csv")
+        cmd = ([programs[prog]] + REFERENCE_ARGS + ["--h", repr(2.0 ** -REFERENCE_K),
+               "--T", repr(T), "--csv", path] + extra)
+        out, rc, elapsed, stderr = run_once(cmd)
+        if rc != 0:
+            print(f"precision_work.py: the reference run of {scene} failed ({rc}): "
+                  f"{' '.join(cmd)}\n{stderr}", file=sys.stderr)
+            return 1
+        references[scene] = {"csv": path, "seconds": round(elapsed, 2),
+                             "command": " ".join([prog] + cmd[1:])}
+
     jobs = []
-    for scene, _, prog, extra in SCENES:
-        for label, family, args, pname, points in methods(helps[prog]):
+    for scene, _, prog, extra, T, on_reference in SCENES:
+        for label, family, args, pname, points in methods(helps[prog], on_reference):
             if a.only and not re.search(a.only, label):
                 continue
             pts = quick_points(points) if a.quick else points
@@ -293,10 +343,11 @@ def main():
                         pargs += ["--h", repr(ADAPTIVE_H0)]
                     elif family == "event-driven":
                         pargs += ["--h", repr(EVENT_DRIVEN_GRID)]
+                ref = ["--reference", references[scene]["csv"]] if on_reference else []
                 jobs.append({"method": label, "family": family, "scene": scene,
                              "param_name": pname, "param": p,
                              "command_list": [programs[prog]] + args + pargs
-                             + ["--T", "5"] + extra})
+                             + ["--T", repr(T)] + extra + ref})
     # Coarse to fine within each method, so that once a run times out the method's finer
     # (longer) runs can be skipped instead of each waiting for the timeout.
     order = list(range(len(jobs)))
@@ -330,7 +381,6 @@ def main():
             results[i] = rec
     elapsed = time.time() - started
 
-    os.makedirs(a.out, exist_ok=True)
     csv_path = os.path.join(a.out, "precision_work.csv")
     with open(csv_path, "w") as fh:
         fh.write(",".join(CSV_FIELDS) + "\n")
@@ -361,12 +411,16 @@ def main():
         "jobs": a.jobs,
         "repeats": repeats,
         "sweep_seconds": round(elapsed, 1),
-        "T": 5.0,
+        "T": {k: T for k, _, _, _, T, _ in SCENES},
+        "reference_runs": references,
+        "reference_h": 2.0 ** -REFERENCE_K,
+        "reference_h_max": REFERENCE_H_MAX,
         "adaptive_h0": ADAPTIVE_H0,
         "event_driven_grid": EVENT_DRIVEN_GRID,
         "event_driven": any(has_event_driven(t) for t in helps.values()),
         "adaptive_p_flag": detect_p_flag(helps["bouncing_ball"]),
-        "scenes": [{"key": k, "title": t, "program": p, "args": e} for k, t, p, e in SCENES],
+        "scenes": [{"key": k, "title": t, "program": p, "args": e, "T": T, "reference": r}
+                   for k, t, p, e, T, r in SCENES],
         "wall_time": "the examples' wall_s (integration only, not the error measurement): "
                      f"median of {repeats} repeats for runs under {SLOW_RUN_S:g} s of process "
                      "time, 1 repeat above",

@@ -30,7 +30,7 @@ if(NOT rc EQUAL 0)
 endif()
 
 set(expected "${OUT}/precision_work.csv" "${OUT}/precision_work.json" "${OUT}/results.md")
-foreach(scene ball oscillator loaded_oscillator)
+foreach(scene ball oscillator loaded_oscillator pendulum column)
   foreach(chart precision_work precision_time order)
     list(APPEND expected "${OUT}/figures/${chart}_${scene}.png")
   endforeach()
@@ -45,7 +45,13 @@ foreach(f IN LISTS expected)
   endif()
 endforeach()
 
-# Successful runs in the CSV, and results.md with a table per scene and the embedded charts.
+# Successful runs in the CSV, the multibody scenes' reference runs, and results.md with a table
+# per scene and the embedded charts.
+foreach(scene pendulum column)
+  if(NOT EXISTS "${OUT}/reference_${scene}.csv")
+    message(FATAL_ERROR "not produced: ${OUT}/reference_${scene}.csv")
+  endif()
+endforeach()
 file(READ "${OUT}/precision_work.csv" csv)
 if(NOT csv MATCHES ",success,")
   message(FATAL_ERROR "precision_work.csv has no successful run:\n${csv}")
@@ -60,6 +66,8 @@ foreach(bad ",signal [0-9]+," "\\(no summary\\)" ",timeout,")
 endforeach()
 file(READ "${OUT}/results.md" md)
 foreach(pattern "## bouncing ball" "## impacting oscillator" "## loaded oscillator"
+                "## double pendulum against a wall" "## column of five balls"
+                "against a reference run, Radau IIA 5's hybrid"
                 "\\| method \\| order" "\\]\\(figures/precision_work_ball\\.png\\)"
                 "\\]\\(figures/order_loaded_oscillator\\.png\\)")
   if(NOT md MATCHES "${pattern}")
