@@ -8,10 +8,10 @@
 //   own guard: EIGEN_RUNTIME_NO_MALLOC with set_is_malloc_allowed(false) around the steps, its
 //   eigen_assert made live and throwing (as tests/lcp/lcp_contract.hpp does).
 //
-// Fixed sizes: zero allocations on every step, the first included. Dynamic sizes: the steppers'
-// and the dynamic backends' workspaces are sized on the first step and grow only when an
-// active-set size occurs for the first time; a second run over the same trajectory allocates
-// nothing (docs/performance.md).
+// Fixed sizes: zero allocations on every step, the first included, the nonlinear Moreau–Jean
+// path too. Dynamic sizes: the steppers' and the dynamic backends' workspaces are sized on the
+// first step and grow only when an active-set size occurs for the first time; a second run over
+// the same trajectory allocates nothing (docs/performance.md).
 //
 // Not built with the sanitizers (tests/perf/CMakeLists.txt).
 
@@ -41,6 +41,8 @@ namespace nsts_perf_eigen {
 #include "test_scenes.hpp"
 
 #include <nsts/scenes/bead_column.hpp>
+#include <nsts/scenes/double_pendulum_wall.hpp>
+#include <nsts/scenes/rocking_block.hpp>
 
 // ---- counting allocators (single-threaded test: plain counters) -----------------------------
 
@@ -210,6 +212,24 @@ TEST(NoAllocation, MoreauJeanFixedSizes) {
           x0, h, steps, 3, std::string(name) + ", theta " + std::to_string(theta));
     }
   });
+}
+
+// The nonlinear path (Newton on v with M, G at q_{k+θ} and the force's Jacobians): the rocking
+// block (nonlinear gaps: rocking, impacts of both corners, rest on them) and the double pendulum
+// (M(q), gyroscopic forces, its impacts on the wall).
+TEST(NoAllocation, MoreauJeanNonlinearFixedSizes) {
+  namespace sc = nsts::scenes;
+  const auto block = sc::make_rocking_block();
+  const auto pendulum = sc::make_double_pendulum_wall();
+  for (double theta : {0.5, 1.0}) {
+    const std::string th = ", theta " + std::to_string(theta);
+    expect_heap_free(
+        [&] { return nsts::moreau_jean<sc::rocking_block_model>(block, {theta, 0.5}); },
+        sc::rocking_block_initial_state(), 1e-3, 3000L, 1000, "block" + th);
+    expect_heap_free(
+        [&] { return nsts::moreau_jean<sc::double_pendulum_wall_model>(pendulum, {theta, 0.5}); },
+        sc::double_pendulum_wall_initial_state(), 1e-3, 2000L, 1, "double pendulum" + th);
+  }
 }
 
 // The whole run by one step_n call (its loop on local copies), under the counters and Eigen's
