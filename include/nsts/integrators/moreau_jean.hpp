@@ -580,12 +580,25 @@ class moreau_jean {
       if constexpr (detail::has_jacobian_evaluations<force_type>::value) {
         r.work.force_evaluations += sys.force().jacobian_evaluations(x.q.size());
       }
-      const Eigen::PartialPivLU<matrix_nn> lu(J);
-      const vector_type v_free = v - lu.solve(vector_type(Mq * (v - x.v) - h * F));
+      // J⁻¹: with a constant inertia and a force that does not depend on the state, J = M and
+      // the inertia's own solve serves (a division for diagonal_inertia, the Cholesky factor
+      // constant_inertia keeps), with no factorization per iteration; otherwise an LU of J.
+      constexpr bool j_is_m = Model::inertia_type::is_constant &&
+                              !detail::force_depends_on_state<force_type>();
+      std::conditional_t<j_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu{};
+      if constexpr (!j_is_m) lu.compute(J);
+      const auto solve = [&](const auto& rhs) {
+        if constexpr (j_is_m) {
+          return sys.inertia().solve(q_theta, rhs).eval();
+        } else {
+          return lu.solve(rhs).eval();
+        }
+      };
+      const vector_type v_free = v - solve(vector_type(Mq * (v - x.v) - h * F));
       vector_type v_next = v_free;
       if (active.any()) {
         const auto G = sys.constraints().jacobian(q_theta);
-        const auto JinvG = lu.solve(G).eval();
+        const auto JinvG = solve(G);
         const auto W = (G.transpose() * JinvG).eval();
         const contact_vector b = G.transpose() * v_free + rho.cwiseProduct(Uk);
         if (!solve_lcp(W, b, active, P, w, r)) {
