@@ -84,6 +84,12 @@ TEST(ReferenceErrors, BadInputNamesTheParameter) {
   one.q.resize(1);
   one.v.resize(1);
   EXPECT_NE(message_of([&] { measure(one); }).find("t.size()"), std::string::npos);
+  case_data no_reference = c;
+  no_reference.t_ref.clear();
+  no_reference.q_ref.clear();
+  no_reference.v_ref.clear();
+  EXPECT_NE(message_of([&] { measure(no_reference); }).find("t_ref.size() = 0"),
+            std::string::npos);
   case_data decreasing = c;
   decreasing.t = {0.0, 1.0, 0.5};
   EXPECT_NE(message_of([&] { measure(decreasing); }).find("t[2]"), std::string::npos);

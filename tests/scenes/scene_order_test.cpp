@@ -20,8 +20,8 @@
 // the error of the values, jumps shifted in time included.)
 //
 // The order is the least-squares slope over the points whose error exceeds 20 times the norm's
-// floor, at least 3 of them, over the ranges given in the tests below (chosen where each method runs:
-// the implicit tableaux end in newton_not_converged at h ≥ 2^-4 on the pendulum). Required:
+// floor, at least 3 of them, over the ranges given in the tests below (chosen where each method
+// runs: the implicit tableaux end in newton_not_converged at h ≥ 2^-4 on the pendulum). Required:
 // order ≥ p − 0.3 in each of the four norms, p the method's order (1 for Moreau–Jean and its
 // projected variant), for every method on the pendulum and for the hybrids but explicit Euler's
 // on the column. Explicit Euler's hybrid never comes to rest (a bounce lasts at least one step)

@@ -55,7 +55,7 @@ struct reference_errors {
 /// @tparam Vec an Eigen column vector type (nsts::vector<N>, Eigen::VectorXd).
 /// @param t run times: at least 2, strictly increasing, finite.
 /// @param q, v run values at t (same size as t), each of the size of q_ref[0], finite.
-/// @param t_ref reference times: strictly increasing, finite.
+/// @param t_ref reference times: at least 1, strictly increasing, finite.
 /// @param q_ref, v_ref reference values at t_ref (same size as t_ref).
 /// @throws nsts::invalid_argument naming the parameter (and index) on a size mismatch, fewer
 ///         than 2 run points, times not increasing, non-finite values, or a run time that is
@@ -71,6 +71,7 @@ reference_errors measure_against_reference(const std::vector<double>& t,
   detail::require_same_size("q_ref", q_ref.size(), t_ref.size());
   detail::require_same_size("v_ref", v_ref.size(), t_ref.size());
   detail::require(t.size() >= 2, "t.size()", static_cast<double>(t.size()), "must be >= 2");
+  detail::require(!t_ref.empty(), "t_ref.size()", 0.0, "must be >= 1");
   detail::require_finite_values("t", t);
   detail::require_finite_values("t_ref", t_ref);
   detail::require_increasing("t", t, true);
