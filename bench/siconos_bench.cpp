@@ -35,6 +35,20 @@ namespace sc = nsts::scenes;
 
 constexpr int steps_per_run = 2048;
 
+/// The simulation of every Siconos run here: MoreauJeanOSI(θ = 1/2, default activation),
+/// a constant step h, TimeStepping, the LCP (Lemke).
+SP::TimeStepping moreau_jean_simulation(const SP::NonSmoothDynamicalSystem& nsds, double h) {
+  SP::MoreauJeanOSI osi(new MoreauJeanOSI(0.5));
+  SP::TimeDiscretisation td(new TimeDiscretisation(0.0, h));
+  SP::OneStepNSProblem lcp(new LCP());
+  return SP::TimeStepping(new TimeStepping(nsds, td, osi, lcp));
+}
+
+void step_simulation(TimeStepping& sim) {
+  sim.computeOneStep();
+  sim.nextStep();
+}
+
 /// One Siconos simulation of a 1-DOF body above the wall q ≥ 0: m q̈ + c q̇ + k q = f + λ.
 struct siconos_run {
   SP::LagrangianLinearTIDS body;
@@ -69,16 +83,10 @@ struct siconos_run {
         new NonSmoothDynamicalSystem(0.0, h * (steps_per_run + 16)));
     nsds->insertDynamicalSystem(body);
     nsds->link(inter, body);
-    SP::MoreauJeanOSI osi(new MoreauJeanOSI(0.5));
-    SP::TimeDiscretisation td(new TimeDiscretisation(0.0, h));
-    SP::OneStepNSProblem lcp(new LCP());
-    sim.reset(new TimeStepping(nsds, td, osi, lcp));
+    sim = moreau_jean_simulation(nsds, h);
   }
 
-  void step() {
-    sim->computeOneStep();
-    sim->nextStep();
-  }
+  void step() { step_simulation(*sim); }
   double q() const { return (*body->q())(0); }
   double v() const { return (*body->velocity())(0); }
 };
@@ -244,16 +252,10 @@ struct siconos_body_run {
       SP::Interaction inter(new Interaction(law, c.relation));
       nsds->link(inter, body);
     }
-    SP::MoreauJeanOSI osi(new MoreauJeanOSI(0.5));
-    SP::TimeDiscretisation td(new TimeDiscretisation(0.0, h));
-    SP::OneStepNSProblem lcp(new LCP());
-    sim.reset(new TimeStepping(nsds, td, osi, lcp));
+    sim = moreau_jean_simulation(nsds, h);
   }
 
-  void step() {
-    sim->computeOneStep();
-    sim->nextStep();
-  }
+  void step() { step_simulation(*sim); }
   double q(int i) const { return (*body->q())(static_cast<unsigned>(i)); }
   double v(int i) const { return (*body->velocity())(static_cast<unsigned>(i)); }
 };
