@@ -120,39 +120,56 @@ void with_nsts(const scene& s, Body&& body) {
   }
 }
 
-void BM_siconos(benchmark::State& st, const scene& s) {
-  long steps = 0;
-  for (auto _ : st) {
-    st.PauseTiming();
-    siconos_run run(s.m, s.c, s.k, s.f, s.rho, s.q0, s.v0, s.h);
-    st.ResumeTiming();
-    for (int i = 0; i < steps_per_run; ++i) run.step();
-    steps += steps_per_run;
-    benchmark::DoNotOptimize(run.q());
-  }
+// The counter time_per_step: the iterations' time per step of the `steps` taken.
+void report_time_per_step(benchmark::State& st, long steps) {
   st.counters["time_per_step"] = benchmark::Counter(
       static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// Times steps_per_run Siconos steps per iteration, each iteration on a fresh simulation from
+// `make()` (built outside the timing).
+template <class MakeRun>
+void time_siconos_steps(benchmark::State& st, MakeRun make) {
+  long steps = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    auto run = make();
+    st.ResumeTiming();
+    for (int i = 0; i < steps_per_run; ++i) run.step();
+    steps += steps_per_run;
+    benchmark::DoNotOptimize((*run.body->q())(0));
+  }
+  report_time_per_step(st, steps);
+}
+
+// Times steps_per_run steps of `mj` per iteration, each from x0.
+template <class Stepper, class State>
+void time_nsts_steps(benchmark::State& st, Stepper& mj, const State& x0, double h) {
+  long steps = 0;
+  for (auto _ : st) {
+    State x = x0;
+    benchmark::DoNotOptimize(x.q.data());
+    for (int i = 0; i < steps_per_run; ++i) {
+      if (!mj.step(x, h).ok()) {
+        st.SkipWithError("nsts step failed");
+        return;
+      }
+    }
+    steps += steps_per_run;
+    benchmark::DoNotOptimize(x.q.data());
+    benchmark::ClobberMemory();
+  }
+  report_time_per_step(st, steps);
+}
+
+void BM_siconos(benchmark::State& st, const scene& s) {
+  time_siconos_steps(st, [&] { return siconos_run(s.m, s.c, s.k, s.f, s.rho, s.q0, s.v0, s.h); });
+}
+
 void BM_nsts(benchmark::State& st, const scene& s) {
   with_nsts(s, [&](auto mj) {
-    long steps = 0;
     const nsts::state<1> x0{0.0, nsts::vector<1>(s.q0), nsts::vector<1>(s.v0)};
-    for (auto _ : st) {
-      nsts::state<1> x = x0;
-      benchmark::DoNotOptimize(x.q.data());
-      for (int i = 0; i < steps_per_run; ++i) {
-        if (!mj.step(x, s.h).ok()) {
-          st.SkipWithError("nsts step failed");
-          return;
-        }
-      }
-      steps += steps_per_run;
-      benchmark::DoNotOptimize(x.q.data());
-      benchmark::ClobberMemory();
-    }
-    st.counters["time_per_step"] = benchmark::Counter(
-        static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    time_nsts_steps(st, mj, x0, s.h);
   });
 }
 
@@ -361,17 +378,9 @@ void BM_mb_siconos(benchmark::State& st, bool rest) {
     return;
   }
   const nsts::vector<Scene::N> mass = s.mass(), force = s.force();
-  long steps = 0;
-  for (auto _ : st) {
-    st.PauseTiming();
-    siconos_body_run<Scene::N> run(mass, force, s.contacts(), x0, mb_h, steps_per_run);
-    st.ResumeTiming();
-    for (int i = 0; i < steps_per_run; ++i) run.step();
-    steps += steps_per_run;
-    benchmark::DoNotOptimize(run.q(0));
-  }
-  st.counters["time_per_step"] = benchmark::Counter(
-      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  time_siconos_steps(st, [&] {
+    return siconos_body_run<Scene::N>(mass, force, s.contacts(), x0, mb_h, steps_per_run);
+  });
 }
 
 template <class Scene>
@@ -383,22 +392,7 @@ void BM_mb_nsts(benchmark::State& st, bool rest) {
     return;
   }
   nsts::moreau_jean<typename Scene::model> mj(s.make());
-  long steps = 0;
-  for (auto _ : st) {
-    nsts::state<Scene::N> x = x0;
-    benchmark::DoNotOptimize(x.q.data());
-    for (int i = 0; i < steps_per_run; ++i) {
-      if (!mj.step(x, mb_h).ok()) {
-        st.SkipWithError("nsts step failed");
-        return;
-      }
-    }
-    steps += steps_per_run;
-    benchmark::DoNotOptimize(x.q.data());
-    benchmark::ClobberMemory();
-  }
-  st.counters["time_per_step"] = benchmark::Counter(
-      static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  time_nsts_steps(st, mj, x0, mb_h);
 }
 
 template <class Scene>
