@@ -128,9 +128,10 @@ nsts_example_test(oscillator_tableau_without_rk linear_oscillator 2 "--tableau.*
                   --tableau radau5)
 nsts_example_test(ball_bad_window_constant bouncing_ball 2 "--C.*0" --integrator rk-moreau --C 0)
 
-# Adaptive Moreau (SPEC §5): the guarded rule reaches q_L1 ~ 5e-6 on the ball at tol 1e-6 (2e-6
-# with --p 1); the paper's rule stalls near 3e-2 with a deep accepted penetration; tolerances
-# and --p are checked and belong to the adaptive integrators only.
+# Adaptive Moreau (the paper's Section 4; the guard: include/nsts/integrators/README.md): the
+# guarded rule reaches q_L1 ~ 5e-6 on the ball at tol 1e-6 (2e-6 with --p 1); the paper's rule
+# stalls near 3e-2 with a deep accepted penetration; tolerances and --p are checked and belong
+# to the adaptive integrators only.
 nsts_example_test(ball_adaptive_moreau bouncing_ball 0
                   "integrator=adaptive-moreau atol=.* guard=1 .*status=success .*err_q_L1=[0-9.]+e-0[6-9] .*rejected_steps=[1-9]"
                   --integrator adaptive-moreau --atol 1e-6 --rtol 1e-6 --h 0.001)

@@ -1,4 +1,4 @@
-// Accuracy of adaptive Moreau–Jean (SPEC §5, the paper's Fig. 3) against the exact solutions,
+// Accuracy of adaptive Moreau–Jean (the paper's Section 4, Fig. 3) against the exact solutions,
 // T = 5, the scenes' default data, θ = γ = 1/2, atol = rtol = tol, h0 = 1e-3:
 //
 // - bouncing ball, guarded rule: the L1 error of q falls with tol, and beats constant-step

@@ -1,6 +1,6 @@
 #pragma once
 // Shared sweep of the order tests: run a stepper over a range of h on a scene with an exact
-// solution and measure the grid errors of SPEC §4 with nsts's public norms.
+// solution and measure the grid errors of the paper's (20), (21) with nsts's public norms.
 
 #include <cmath>
 #include <vector>

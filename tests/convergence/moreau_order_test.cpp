@@ -1,4 +1,4 @@
-// Empirical order of Moreau–Jean on the academic examples (SPEC §2, the paper's Fig. 2):
+// Empirical order of Moreau–Jean (16), (18) on the academic examples (the paper's Fig. 2):
 // order ≈ 1 in the L1 and Hausdorff norms of q and the L1 norm of v, for θ ∈ {1/2, 1} and
 // γ ∈ {1/2, 1}, fitted over h = 2^-4 … 2^-14 (eleven halvings' worth of points, T = 5); no
 // convergence of v in the uniform norm.

@@ -1,4 +1,4 @@
-// Empirical orders of the RK–Moreau hybrids (SPEC §6, the paper's Figs. 4 and 5): for every
+// Empirical orders of the RK–Moreau hybrids (the paper's Section 5, Figs. 4 and 5): for every
 // tableau (rk_moreau: Radau IIA 3, 5, Lobatto IIIA 2, 4, 6; half_explicit_rk_moreau: Euler,
 // Heun, Kutta 3, RK4, Dormand–Prince 5) and four scenes with exact solutions, T = 5:
 //

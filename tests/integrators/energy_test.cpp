@@ -1,4 +1,4 @@
-// Energy behaviour of Moreau–Jean on the academic examples (SPEC §2), checked against the
+// Energy behaviour of Moreau–Jean (16), (18) on the academic examples, checked against the
 // discrete energy balance of the scheme, derived by hand for E = ½mv² + ½kq² − fq:
 //
 //   θ = 1/2:  ΔE_k = P_{k+1}·(U_k + U_{k+1})/2                  (exact; free flight: ΔE = 0)

@@ -1,4 +1,4 @@
-// Moreau–Jean with position projection (SPEC §3): the constraint holds at every step, v is not
+// Moreau–Jean with position projection (19): the constraint holds at every step, v is not
 // touched, the projection is the kinetic-metric LCP — and where the scheme breaks: after the
 // ball's accumulation it never comes to rest (the projection lifts q without removing the
 // velocity the next step then bounces with), leaving a parasitic bouncing whose energy scales

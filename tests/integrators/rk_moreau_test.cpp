@@ -191,7 +191,7 @@ TEST(RkMoreauMultiContact, TwoIndependentBallsMatchTheirExactSolutions) {
 
 // Three independent balls (unit masses, weight 2, ρ = 1/2) dropped from 1, 0.7 and 0.4 at
 // h = 1e-3: windows of C h⁴ = 1e-12 with Radau IIA 3. Each accumulation takes a bounce per
-// window until the landing speed is below the closing tolerance ε_U = κ_U·w·|a| (SPEC §6), at
+// window until the landing speed is below the closing tolerance ε_U = κ_U·w·|a| (rk_moreau.md), at
 // most ⌈log₂(U₀/ε_U)⌉ + 1 bounces from a landing speed U₀ ≤ 2 — 38 here. Every window solves
 // one LCP on the three contacts, where the closing ball's velocity of 1e-11 sits next to
 // contacts at rest or at speed 1: an LCP that rounds it to zero drops the impulse, the ball

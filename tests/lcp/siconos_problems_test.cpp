@@ -1,8 +1,8 @@
 // enumerative_lcp on the Siconos numerics LCP collection, read at run time from
 // NSTS_SHARED_LCP_DIR (the shared directory beside the clone; skipped when it is absent).
-// File format (shared/lcp/README.md): n, the n×n matrix row by row, then q.
+// File format (the collection's .lcp files): n, the n×n matrix row by row, then q.
 //
-// Known properties (shared/lcp/README.md, and checked by hand where stated below): the
+// Known properties (the collection's README, and checked by hand where stated below): the
 // P-matrices (ortiz, exp_murty, exp_murty2) and SPD matrices (deudeu, trivial) have a unique
 // solution, compared here with its value; CPS_1, CPS_5, inf_sol_perturbed have infinitely many
 // solutions, CPS_3 has 3; Pang_isolated_sol_perturbed has none. Every answer is checked with

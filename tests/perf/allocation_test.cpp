@@ -1,6 +1,6 @@
-// No heap allocation per step (ARCHITECTURE.md: "fixed-size scenes never touch the heap;
-// dynamic scenes allocate once and reuse"). Two independent counts over runs through impacts,
-// accumulations and persistent contact:
+// No heap allocation per step (docs/performance.md, "Heap allocations per step": fixed-size
+// scenes never touch the heap; dynamic scenes allocate once and reuse). Two independent counts
+// over runs through impacts, accumulations and persistent contact:
 //
 // - a counting replacement of the global operator new/delete (std:: containers, strings);
 // - every malloc of this executable (the link wraps malloc: -Wl,--wrap=malloc), which is where

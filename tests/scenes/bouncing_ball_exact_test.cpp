@@ -1,5 +1,5 @@
 // Tests of nsts::scenes::bouncing_ball_exact against answers computed independently here:
-// Ballard's closed form for the paper's data (SPEC §7) and the geometric-series hand formula
+// Ballard's closed form (10) for the paper's Example 1 and the geometric-series hand formula
 // for other data.
 
 #include "nsts/scenes/bouncing_ball_exact.hpp"
@@ -100,10 +100,10 @@ TEST(BouncingBallExact, PaperDataTrajectoryIsBallards) {
 }
 
 TEST(BouncingBallExact, BallardsFormAgreesWithPrintedFormAndEvents) {
-  // SPEC §7 asks to cross-check the closed form used: against the event-by-event hand formula,
+  // Cross-check of the closed form used: against the event-by-event hand formula,
   // and against the paper's printed (10), on [3 − 2^{1−n}, 3 − 2^{−n}), n ≥ 0:
   // q = −(t − 3)² − 3·2^{−n}(t − 1) + 2^{1−n}(3 − 2^{−n}), v = −2(t − 3) − 3·2^{−n}
-  // (it expands to SPEC's form with tₙ₊₁ = 3 − 2^{1−n}, Vₙ₊₁ = 2^{−n}).
+  // (i.e. q = (t − tₙ₊₁)(Vₙ₊₁ − (t − tₙ₊₁)) with tₙ₊₁ = 3 − 2^{1−n}, Vₙ₊₁ = 2^{−n}).
   const hand_ball hand(bouncing_ball_parameters{});
   for (int n = 1; n <= 20; ++n) EXPECT_DOUBLE_EQ(hand.impact(n), 3.0 - std::ldexp(1.0, 2 - n));
   for (int n = 0; n <= 20; ++n) {

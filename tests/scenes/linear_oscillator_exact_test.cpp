@@ -1,5 +1,5 @@
 // Tests of nsts::scenes::linear_oscillator_exact against answers computed independently here:
-// SPEC §7's facts (π/2 + nπ, halving speeds; π/3, √3 and the 2·arctan V flight law for f = −1),
+// the known facts (π/2 + nπ, halving speeds; π/3, √3 and the 2·arctan V flight law for f = −1),
 // hand formulas, and a fine classical RK4 integration with bisection event location for the
 // damped cases.
 

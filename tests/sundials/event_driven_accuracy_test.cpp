@@ -1,6 +1,7 @@
 // Accuracy of sundials/event_driven.hpp against the exact solutions of the academic examples
-// (SPEC §7): impact times and q on a uniform grid on the unloaded oscillator, the accumulation
-// guard on the ball and the loaded oscillator, and the resting-contact heuristic.
+// (Examples 1 and 2, (9)–(11)): impact times and q on a uniform grid on the unloaded
+// oscillator, the accumulation guard on the ball and the loaded oscillator, and the
+// resting-contact heuristic.
 
 #include <gtest/gtest.h>
 

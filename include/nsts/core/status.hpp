@@ -38,8 +38,8 @@ constexpr const char* to_string(step_status s) noexcept {
 
 /// Work done by a step or a run. A force evaluation is one evaluation of the right-hand side of
 /// (16) (`force(t, q, v)`, and each column of a finite-difference Jacobian counts as one).
-/// The last five counters are the RK–Moreau hybrids' (SPEC §6; zero for the other steppers),
-/// except `rejected_steps`, which adaptive_moreau (SPEC §5) also fills.
+/// The last five counters are the RK–Moreau hybrids' (Algorithm 1; zero for the other steppers),
+/// except `rejected_steps`, which adaptive_moreau (the paper's Section 4) also fills.
 struct work_counters {
   long force_evaluations = 0;
   long lcp_solves = 0;

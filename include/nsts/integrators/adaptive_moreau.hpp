@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Adaptive step size for Moreau–Jean (SPEC §5; Acary 2012, Section 4, (57)–(61)): Runge's
+/// Adaptive step size for Moreau–Jean (Acary 2012, Section 4, (57)–(61)): Runge's
 /// step-doubling estimate of the local error in q, the step-size controller (60), and an
 /// optional guard against steps that jump past an impact.
 
@@ -59,7 +59,7 @@ struct adaptive_moreau_parameters {
   /// three sub-steps — uses p = 1 in (60) (the backward-Euler index-2 estimate, the paper's
   /// ref. [2]); steps with an event keep `order`.
   bool p1_without_events = false;
-  /// The guarded rule of SPEC §5 (default): also reject a step whose new penetration exceeds
+  /// The guarded rule (default): also reject a step whose new penetration exceeds
   /// `atol`, i.e. max over contacts α and over the step's two half-step states s of
   /// max(0, −g^α(q_s)) − max(0, −g^α(q_k)) > atol. Existing penetration is not penalised (that
   /// stalls the run). false: the paper's rule unchanged (error test only).
@@ -101,7 +101,7 @@ double scaled_error(const Eigen::MatrixBase<E>& e, const Eigen::MatrixBase<Q0>& 
   return err;
 }
 
-/// Moreau–Jean with automatic step size (the paper's Section 4, SPEC §5). From the state
+/// Moreau–Jean with automatic step size (the paper's Section 4). From the state
 /// `(t_k, q_k, v_k)` and a trial step h, Runge's device (61):
 ///
 ///     q₁    = one Moreau–Jean step of h                      (the "full" step)
@@ -117,7 +117,7 @@ double scaled_error(const Eigen::MatrixBase<E>& e, const Eigen::MatrixBase<Q0>& 
 /// (60). p = `order` (0, the paper's), or 1 on steps with no event when `p1_without_events` is
 /// set. Only q enters the estimate (e_v = O(1) at impacts, Section 4.2 of the paper).
 ///
-/// Why a guard (SPEC §5): with θ = 1/2 Moreau–Jean is exact in free flight under a constant
+/// Why a guard: with θ = 1/2 Moreau–Jean is exact in free flight under a constant
 /// force, so e = 0 there and h grows by α_max per step until a step jumps past an impact with
 /// every sub-step's prediction ḡ = g + hγU still > 0: no sub-step sees the ground, e = 0, and
 /// the step is accepted with a deep penetration (measured on the bouncing ball: 0.41 at

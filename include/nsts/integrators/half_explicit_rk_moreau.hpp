@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The half-explicit RK–Moreau hybrid (SPEC §6, the paper's Fig. 5): explicit RK stages for
+/// The half-explicit RK–Moreau hybrid (the paper's Section 5, Fig. 5): explicit RK stages for
 /// the smooth phases, the multipliers of each stage from the acceleration-level problem on the
 /// closed contacts; the event handling of rk_moreau.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Moreau–Jean with position projection (the paper's (19), SPEC §3).
+/// Moreau–Jean with position projection (the paper's (19)).
 
 #include <limits>
 #include <utility>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The RK–Moreau hybrid (SPEC §6; Acary 2012, Section 5, Algorithm 1) with a fully implicit
+/// The RK–Moreau hybrid (Acary 2012, Section 5, Algorithm 1) with a fully implicit
 /// Runge–Kutta method (Radau IIA, Lobatto IIIA) for the smooth phases.
 
 #include <nsts/integrators/detail/rk_event_core.hpp>

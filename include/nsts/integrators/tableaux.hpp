@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// Butcher tableaux as compile-time data, for the smooth phases of the RK–Moreau hybrids
-/// (SPEC §6): Radau IIA (orders 3, 5) and Lobatto IIIA (orders 2, 4, 6) collocation methods for
-/// rk_moreau; explicit Euler, Heun, Kutta's third-order method, the classical RK4 and
-/// Dormand–Prince 5 for half_explicit_rk_moreau.
+/// (Acary 2012, Section 5): Radau IIA (orders 3, 5) and Lobatto IIIA (orders 2, 4, 6)
+/// collocation methods for rk_moreau; explicit Euler, Heun, Kutta's third-order method, the
+/// classical RK4 and Dormand–Prince 5 for half_explicit_rk_moreau.
 ///
 /// **Tableau concept.** A type `T` with
 /// - `T::stages` (s), `T::order` (p): compile-time ints;

@@ -9,7 +9,7 @@
 
 namespace nsts {
 
-/// A mechanical system with unilateral constraints (SPEC §1):
+/// A mechanical system with unilateral constraints (Acary 2012, (1)–(3), (8)):
 ///
 ///     q̇ = v,   M(q) v̇ = force(t, q, v) + G(q) λ,   0 ≤ g(q) ⊥ λ ≥ 0,
 ///     U⁺ = −ρ U⁻ at impacts (Newton),  G = ∇g, U = Gᵀ v.

@@ -379,8 +379,9 @@ inline double directed_hausdorff(const graph& a, const segment_index& b, double 
 }  // namespace detail
 
 /// The graph of a numerical solution given on a grid: the piecewise-linear interpolant of its
-/// grid values, i.e. the points (t_i, x_i) joined in order (SPEC §4). Equal consecutive times
-/// (an integrator that outputs pre- and post-impact values) give a vertical segment.
+/// grid values, i.e. the points (t_i, x_i) joined in order (a choice: see norms/README.md).
+/// Equal consecutive times (an integrator that outputs pre- and post-impact values) give a
+/// vertical segment.
 /// @param t grid times, non-decreasing, finite, at least 1 point.
 /// @param x values at t (same size as t), finite.
 /// @throws nsts::invalid_argument naming t or x (and the index) on a size mismatch, an empty

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Empirical order of convergence: the least-squares slope of log(error) against log(h) over the
-/// points above the round-off floor (SPEC §4).
+/// points above the round-off floor (norms/README.md).
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Errors of a computed 1-DOF trajectory against an exact solution, in every norm of SPEC §4.
+/// Errors of a computed 1-DOF trajectory against an exact solution, in every norm of the paper's
+/// Section 2.1 ((20), (21)).
 
 #include <algorithm>
 #include <vector>
