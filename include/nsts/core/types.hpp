@@ -3,6 +3,7 @@
 /// Size conventions shared by every nsts template: one template serves fixed and dynamic sizes.
 
 #include <Eigen/Core>
+#include <limits>
 
 namespace nsts {
 
@@ -25,5 +26,14 @@ using bounded_vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxN, 1>;
 /// Square matrix with run-time size bounded by `MaxN` (see bounded_vector).
 template <int MaxN>
 using bounded_matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
+
+/// The round-off floor of a quantity of magnitude `scale`: `64 ε · scale`. Below it a gap, a
+/// relative velocity, a multiplier or a time difference computed in a step (a few dozen
+/// operations, each within ε) is indistinguishable from zero; the steppers' contact rules (the
+/// hybrids' closing rule and detachment, event-driven's impacts and rest) add it to their
+/// tolerances or test against it.
+constexpr double roundoff_floor(double scale) noexcept {
+  return 64.0 * std::numeric_limits<double>::epsilon() * scale;
+}
 
 }  // namespace nsts

@@ -101,7 +101,7 @@ struct event_driven_parameters {
 ///
 /// Smooth phases: CVODE (BDF, variable order ≤ 5, dense Newton with CVODE's difference-quotient
 /// Jacobian, `rtol`/`atol`) on y = (q, v) with a constant set I of closed contacts, in the
-/// index-1 form of SPEC §6 (62)–(64):
+/// index-1 form of the paper's (62)–(64), with the curvature term:
 ///
 ///     q̇ = v,   M(q) v̇ = force(t, q, v) + G_I λ_I,   G_Iᵀ v̇ + (d/dt G_I)ᵀ v = 0
 ///
@@ -444,7 +444,7 @@ class event_driven {
       closed_idx_ = ops_type::indices(closed_);
       state_type s = x;
       const cvec g = ops_.gap(s.q);
-      const double floor_g = 64.0 * eps * std::max(1.0, s.q.template lpNorm<Eigen::Infinity>());
+      const double floor_g = roundoff_floor(std::max(1.0, s.q.template lpNorm<Eigen::Infinity>()));
       contact_mask touching = (g.array() <= floor_g);
       const step_status st = resolve(s, touching, false);
       if (st != step_status::success) return st;
@@ -566,7 +566,7 @@ class event_driven {
     const cvec U = G.transpose() * s.v;
     cvec eps_u(m);
     for (Eigen::Index k = 0; k < m; ++k) {
-      eps_u(k) = p_.closing_velocity + 64.0 * eps * std::max(1.0, std::abs(U(k)));
+      eps_u(k) = p_.closing_velocity + roundoff_floor(std::max(1.0, std::abs(U(k))));
     }
     // Impact: some open contact of the event approaching; the LCP on closed ∪ event contacts.
     const contact_mask impact_set = closed_ || touching;
@@ -662,7 +662,7 @@ class event_driven {
       if (!cand(k)) continue;
       double row = std::abs(a(k));
       for (Eigen::Index j = 0; j < m; ++j) row += std::abs(W(k, j) * z(j));
-      if (z(k) > 64.0 * eps * row / W(k, k)) closed(k) = true;
+      if (z(k) > roundoff_floor(row) / W(k, k)) closed(k) = true;
     }
     return step_status::success;
   }

@@ -119,7 +119,7 @@ class rk_event_stepper {
     auto&& forced = ws_.get(&workspace::forced);
     cur = x;
     if (set_valid_ && cur.q.size() == last_q_.size() && cur.q == last_q_ && cur.v == last_v_ &&
-        std::abs(cur.t - last_t_) <= 64.0 * eps * std::max(1.0, std::abs(cur.t))) {
+        std::abs(cur.t - last_t_) <= roundoff_floor(std::max(1.0, std::abs(cur.t)))) {
       I = closed_;
       lam = multiplier_;
       lam_scale = lambda_scale_;
@@ -144,7 +144,7 @@ class rk_event_stepper {
       ops_.gap(cur.q, g);
       ops_.local_velocity(cur.q, cur.v, U);
       level = g.cwiseMin(0.0);
-      lam_eps = (64.0 * eps) * lam_scale;
+      lam_eps = roundoff_floor(1.0) * lam_scale;
       E = (!I) && (g.array() <= 0.0) && (U.array() < 0.0);
       double t_b = 0.0;
       if (E.any()) {

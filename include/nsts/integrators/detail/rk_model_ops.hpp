@@ -1,9 +1,10 @@
 #pragma once
 /// @file
 /// What the RK–Moreau hybrids ask of a model: forces (counted), the index-1 acceleration on a
-/// set of closed contacts (62) with the curvature term, the closing rule of SPEC §6 with the
-/// acceleration-level LCP (63), the projection onto the closed contacts' manifold, and the
-/// Moreau step across a critical window with a given set of active contacts.
+/// set of closed contacts (62) with the curvature term, the closing rule (docs/rk_moreau.md,
+/// "Contact sets and tolerances") with the acceleration-level LCP (63), the projection onto the
+/// closed contacts' manifold, and the Moreau step across a critical window with a given set of
+/// active contacts.
 ///
 /// The operations write their results into the caller's objects and take their intermediate
 /// vectors and matrices from a work_storage: kept, sized at construction and reused with
@@ -306,8 +307,8 @@ class rk_model_ops {
     MiF = model_.inertia().solve(x.q, F);
     a.noalias() = G.transpose() * MiF;
     if constexpr (!constraints_type::is_linear) a += curvature(x.q, x.v);
-    const double floor_u = 64.0 * eps * std::max(1.0, x.v.template lpNorm<Eigen::Infinity>());
-    const double floor_g = 64.0 * eps * std::max(1.0, x.q.template lpNorm<Eigen::Infinity>());
+    const double floor_u = roundoff_floor(std::max(1.0, x.v.template lpNorm<Eigen::Infinity>()));
+    const double floor_g = roundoff_floor(std::max(1.0, x.q.template lpNorm<Eigen::Infinity>()));
     // The rule on contact k with the acceleration scale s (see rk_moreau_parameters).
     const auto closable = [&](Eigen::Index k, double s) {
       const double u = std::abs(U(k));
@@ -349,7 +350,7 @@ class rk_model_ops {
     }
     for (Eigen::Index k = 0; k < m; ++k) {
       if (!candidate(k)) continue;
-      const double threshold = 64.0 * eps * scale(k) / W(k, k);
+      const double threshold = roundoff_floor(scale(k)) / W(k, k);
       if (z(k) > threshold) {
         closed(k) = true;
         lambda(k) = z(k);
@@ -402,7 +403,7 @@ class rk_model_ops {
     return q.allFinite() && v.allFinite() ? step_status::success : step_status::non_finite;
   }
 
-  /// One Moreau–Jean step (SPEC §2) from `xa` over `hbar` with θ = `theta` and the contacts
+  /// One Moreau–Jean step (16) from `xa` over `hbar` with θ = `theta` and the contacts
   /// `active` in the impact LCP `0 ≤ U_b + ρ U_a ⊥ P ≥ 0` (forced: no gap prediction here, the
   /// caller chose the set). Newton on v_b with J = M − hθ ∂f/∂v − h²θ² ∂f/∂q at the θ-point
   /// (exact, hence one iteration, for LTI models). Writes `xb` and the impulses `P`.

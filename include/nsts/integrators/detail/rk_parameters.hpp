@@ -32,7 +32,7 @@ namespace nsts {
 /// rebound at speed U rises U²/(2s), and below δ_q, the round-off of the gap, that flight cannot
 /// be resolved (the event location sees only noise; a Radau IIA 5 column at h = 1e-2 cycled at
 /// U ≈ 6e-9 for 10⁵ windows per step): it is rest within round-off. The 64ε terms are round-off
-/// floors (absolute for a state of unit size, relative beyond).
+/// floors, nsts::roundoff_floor (absolute for a state of unit size, relative beyond).
 ///
 /// Caps: a step stops locating events after `max_windows_per_step` windows (the rest of the
 /// step is then one Moreau step, order 1 there, counted in work_counters::moreau_fallbacks), and
@@ -58,7 +58,7 @@ struct rk_moreau_parameters {
   /// > 0: lower bound on the window, window_min_factor·ε·max(1, |t|) (below it the event time
   /// is not representable to better than a few ulps of t).
   double window_min_factor = 100.0;
-  /// θ ∈ [0, 1] of the Moreau step across the window. 1/2 (the default, SPEC §6): for a window
+  /// θ ∈ [0, 1] of the Moreau step across the window. 1/2 (the default): for a window
   /// centred on the event its first-order position error (1 + ρ)|U|(s − h̄/2) cancels; θ = 1
   /// also ends accumulations here but with 2–3 times the windows' error (docs/rk_moreau.md).
   double window_theta = 0.5;
