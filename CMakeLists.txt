@@ -27,8 +27,21 @@ option(NSTS_WARNINGS_AS_ERRORS "Treat warnings as errors on nsts's own targets" 
 option(NSTS_SANITIZE "Build nsts's own targets with AddressSanitizer + UBSan" OFF)
 option(NSTS_INSTALL "Generate the install target" ON)
 option(NSTS_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang: the fuzz preset)" OFF)
+option(NSTS_MAIN_JOB_UPDATE_DOCS
+       "The main job writes docs/results.md and docs/figures/ (else <build>/main-job/)" OFF)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen >= 3.3, requested without a version and checked here: the version file of Eigen 3.4.90
+# and 5.x declares SameMajorVersion, so find_package(Eigen3 3.3) would refuse Eigen 5.
+find_package(Eigen3 REQUIRED NO_MODULE)
+if(Eigen3_VERSION)
+  set(_nsts_eigen_version "${Eigen3_VERSION}")
+else()
+  set(_nsts_eigen_version "${EIGEN3_VERSION_STRING}")
+endif()
+if(NOT _nsts_eigen_version OR _nsts_eigen_version VERSION_LESS 3.3)
+  message(FATAL_ERROR "nsts needs Eigen 3.3 or newer; found Eigen '${_nsts_eigen_version}' "
+                      "(${Eigen3_DIR}): install a newer one or point Eigen3_DIR at it")
+endif()
 include(GNUInstallDirs)
 
 add_library(nsts INTERFACE)
@@ -104,12 +117,36 @@ if(NSTS_INSTALL)
   configure_package_config_file(cmake/nstsConfig.cmake.in
                                 "${CMAKE_CURRENT_BINARY_DIR}/nstsConfig.cmake"
                                 INSTALL_DESTINATION ${NSTS_CMAKE_DIR})
-  # Header-only: the version file must not check the consumer's pointer size.
+  # Header-only: the version file must not check the consumer's pointer size. While the version
+  # is 0.x, a minor release may break the API: 0.1 accepts 0.1.x only.
+  if(PROJECT_VERSION_MAJOR EQUAL 0)
+    set(_nsts_compatibility SameMinorVersion)
+  else()
+    set(_nsts_compatibility SameMajorVersion)
+  endif()
   write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/nstsConfigVersion.cmake"
-                                   COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+                                   COMPATIBILITY ${_nsts_compatibility} ARCH_INDEPENDENT)
   install(FILES "${CMAKE_CURRENT_BINARY_DIR}/nstsConfig.cmake"
                 "${CMAKE_CURRENT_BINARY_DIR}/nstsConfigVersion.cmake"
           DESTINATION ${NSTS_CMAKE_DIR})
+  # pkg-config file for builds without CMake (`pkg-config --cflags nsts`: the include directory
+  # and, through `Requires: eigen3`, Eigen's). Relocatable: its paths are relative to the .pc
+  # file's own directory, so `cmake --install --prefix DIR` gives a correct file.
+  set(_nsts_pc_dir "${CMAKE_INSTALL_DATAROOTDIR}/pkgconfig")
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_DATAROOTDIR}")
+    set(_nsts_pc_prefix "${CMAKE_INSTALL_PREFIX}")
+  else()
+    file(RELATIVE_PATH _nsts_pc_up "/nsts-prefix/${_nsts_pc_dir}" "/nsts-prefix")
+    string(REGEX REPLACE "/$" "" _nsts_pc_up "${_nsts_pc_up}")
+    set(_nsts_pc_prefix "\${pcfiledir}/${_nsts_pc_up}")
+  endif()
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+    set(_nsts_pc_includedir "${CMAKE_INSTALL_INCLUDEDIR}")
+  else()
+    set(_nsts_pc_includedir "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+  endif()
+  configure_file(cmake/nsts.pc.in "${CMAKE_CURRENT_BINARY_DIR}/nsts.pc" @ONLY)
+  install(FILES "${CMAKE_CURRENT_BINARY_DIR}/nsts.pc" DESTINATION ${_nsts_pc_dir})
   # Always installed (whatever NSTS_WITH_SUITESPARSE): nstsConfig.cmake uses it when a consumer
   # asks for the suitesparse component.
   install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake"
@@ -177,18 +214,29 @@ endif()
 # The main job (`cmake --workflow --preset main`): build the examples, then let
 # bench/order_table.py run them and print the order table, and bench/precision_work.py +
 # bench/precision_charts.py sweep every integrator and draw the precision-work charts.
+# Its figures go to ${_nsts_figures_dir} and its report to ${_nsts_results_md}, beside them (the
+# report links figures/<name>.png): <build>/main-job/ by default, so that building the target
+# leaves the checkout alone; docs/ (the tracked docs/figures/ and docs/results.md) with
+# -DNSTS_MAIN_JOB_UPDATE_DOCS=ON, which the main workflow preset sets. Scripts added to the
+# main job write their figures to ${_nsts_figures_dir} too.
+if(NSTS_MAIN_JOB_UPDATE_DOCS)
+  set(_nsts_main_job_dir "${PROJECT_SOURCE_DIR}/docs")
+else()
+  set(_nsts_main_job_dir "${CMAKE_BINARY_DIR}/main-job")
+endif()
+set(_nsts_figures_dir "${_nsts_main_job_dir}/figures")
+set(_nsts_results_md "${_nsts_main_job_dir}/results.md")
 if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET linear_oscillator
    AND TARGET multibody)
   # After the order table: the precision-work sweep of every integrator (about 2 minutes on
-  # 2 cores; CSV and JSON in <build>/precision_work/), then its charts (docs/figures/*.png) and
-  # the generated report docs/results.md, whose tables precision_charts.py prints.
+  # 2 cores; CSV and JSON in <build>/precision_work/), then its charts and the generated
+  # report, whose tables precision_charts.py prints.
   set(_nsts_pw_dir "${CMAKE_BINARY_DIR}/precision_work")
   if(NSTS_PYTHON3 AND NSTS_PYTHON3_HAS_MATPLOTLIB)
     set(_nsts_charts
       COMMAND "${NSTS_PYTHON3}" "${PROJECT_SOURCE_DIR}/bench/precision_charts.py"
               --json "${_nsts_pw_dir}/precision_work.json"
-              --figures "${PROJECT_SOURCE_DIR}/docs/figures"
-              --results "${PROJECT_SOURCE_DIR}/docs/results.md")
+              --figures "${_nsts_figures_dir}" --results "${_nsts_results_md}")
   else()
     set(_nsts_charts
       COMMAND "${CMAKE_COMMAND}" -E echo
@@ -204,7 +252,7 @@ if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET
       ${_nsts_charts}
       WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
       USES_TERMINAL
-      COMMENT "Running bench/order_table.py, precision_work.py, precision_charts.py")
+      COMMENT "Main job: order table, precision-work sweep and charts (into ${_nsts_main_job_dir})")
   else()
     add_custom_target(main-job
       COMMAND "${CMAKE_COMMAND}" -E echo
