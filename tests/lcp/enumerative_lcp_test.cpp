@@ -363,3 +363,59 @@ TEST(EnumerativeLcp, EmptyProblemIsSolved) {
 }
 
 }  // namespace
+
+// Supports of one and two contacts are solved by a 2 × 2 complete-pivoting elimination written
+// out (the most frequent case in a step); larger ones by Eigen::FullPivLU. On problems whose
+// solution has both contacts active (q = −W z*, z* > 0), the answer is checked against
+// Eigen::FullPivLU's solve of W z = −q, computed here: regular matrices (random, symmetric with
+// equal diagonals, so that the pivot choice meets ties, and ill-conditioned), and the singular
+// ones of two redundant contacts, where only the residual can be asked for. Fixed and run-time
+// bounds run the same code.
+template <class Lcp>
+void check_two_contact_supports() {
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(0.1, 2.0);
+  const Lcp lcp;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix2d W;
+    const double a = u(gen), b = u(gen), c = u(gen);
+    switch (trial % 4) {
+      case 0:  // diagonally dominant, unsymmetric
+        W << a + 2.0, b - 1.0, c - 1.0, a + 2.5;
+        break;
+      case 1:  // symmetric, equal diagonals: ties in the pivot search
+        W << a + 1.0, b * 0.5, b * 0.5, a + 1.0;
+        break;
+      case 2:  // ill-conditioned symmetric positive definite
+        W << a, a * (1.0 - 1e-9), a * (1.0 - 1e-9), a;
+        break;
+      default:  // two redundant contacts: W = a·[1 1; 1 1], singular
+        W << a, a, a, a;
+        break;
+    }
+    const Eigen::Vector2d zstar(u(gen), u(gen));
+    const Eigen::Vector2d q = -W * zstar;
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2, 1> z;
+    const auto r = lcp.solve(W, q, z);
+    ASSERT_EQ(r.status, lcp_status::solved) << "trial " << trial << "\n" << W;
+    EXPECT_TRUE(solves_lcp(W, q, z)) << "trial " << trial;
+    if (trial % 4 == 3) continue;  // singular: z is one of a segment of solutions
+    const Eigen::Vector2d reference = Eigen::FullPivLU<Eigen::Matrix2d>(W).solve(-q);
+    if (reference.minCoeff() <= 0.0) continue;  // the support found may then differ
+    const double cond = W.norm() * W.inverse().norm();
+    EXPECT_LE((z - reference).lpNorm<Eigen::Infinity>(),
+              8.0 * cond * std::numeric_limits<double>::epsilon() *
+                  reference.lpNorm<Eigen::Infinity>())
+        << "trial " << trial;
+  }
+  // A zero 2 × 2 support (both contacts without any coupling) with q = 0: z = 0 solves.
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2, 1> z(2);
+  z << 1.0, 1.0;  // warm start on the zero support
+  ASSERT_TRUE(lcp.solve(Eigen::Matrix2d::Zero(), Eigen::Vector2d::Zero(), z).ok());
+  EXPECT_TRUE(solves_lcp(Eigen::Matrix2d::Zero(), Eigen::Vector2d::Zero(), z));
+}
+
+TEST(EnumerativeLcp, TwoContactSupportsAgreeWithFullPivLU) {
+  check_two_contact_supports<nsts::enumerative_lcp<2>>();
+  check_two_contact_supports<nsts::enumerative_lcp<>>();
+}

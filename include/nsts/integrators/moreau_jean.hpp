@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Moreau–Jean time-stepping: θ-method with γ-prediction of the active contacts (SPEC §2).
+/// Moreau–Jean time-stepping: θ-method with γ-prediction of the active contacts (Acary 2012,
+/// (16), (18)).
 
 #include <cmath>
 #include <limits>
@@ -558,35 +559,20 @@ class moreau_jean {
     const contact_vector gbar = sys.constraints().gap(x.q) + (h * p_.gamma) * Uk;
     const auto active = (gbar.array() <= 0.0).eval();
 
+    // J⁻¹: with a constant inertia and a force that does not depend on the state, J = M and
+    // the inertia's own solve serves (a division for diagonal_inertia, the Cholesky factor
+    // constant_inertia keeps), with no factorization per iteration; otherwise an LU of J. Then
+    // the free velocity v_k + hM⁻¹f(t_{k+θ}) is the same at every iterate: computed once, and
+    // without an active contact it is the step's exact solution (one iteration).
+    constexpr bool j_is_m = Model::inertia_type::is_constant &&
+                            !detail::force_depends_on_state<force_type>();
+    std::conditional_t<j_is_m, vector_type, char> v_free_m{};
     vector_type v = x.v;
     for (int it = 1; it <= p_.newton_max_iterations; ++it) {
       ++r.work.newton_iterations;
       const vector_type v_theta = (1.0 - th) * x.v + th * v;
       const vector_type q_theta = x.q + (h * th) * v_theta;
-      const matrix_nn Mq = sys.inertia().mass(q_theta);
-      // M(q) must be positive definite (the LU of J below would accept an indefinite one and
-      // accelerate the body the wrong way): checked once per step, at the first iterate of
-      // q_{k+θ}, by one Cholesky factorization; a constant inertia checked its M when built.
-      if constexpr (!Model::inertia_type::is_constant) {
-        if (it == 1) detail::require_positive_definite_mass_matrix(Mq, q_theta);
-      }
-      const vector_type F = sys.force()(t_theta, q_theta, v_theta);
-      matrix_nn J = Mq;
-      if constexpr (detail::force_depends_on_state<force_type>()) {
-        J -= (h * th) * sys.force().jacobian_v(t_theta, q_theta, v_theta) +
-             (h * h * th * th) * sys.force().jacobian_q(t_theta, q_theta, v_theta);
-      }
-      r.work.force_evaluations += 1;
-      if constexpr (detail::has_jacobian_evaluations<force_type>::value) {
-        r.work.force_evaluations += sys.force().jacobian_evaluations(x.q.size());
-      }
-      // J⁻¹: with a constant inertia and a force that does not depend on the state, J = M and
-      // the inertia's own solve serves (a division for diagonal_inertia, the Cholesky factor
-      // constant_inertia keeps), with no factorization per iteration; otherwise an LU of J.
-      constexpr bool j_is_m = Model::inertia_type::is_constant &&
-                              !detail::force_depends_on_state<force_type>();
       std::conditional_t<j_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu{};
-      if constexpr (!j_is_m) lu.compute(J);
       const auto solve = [&](const auto& rhs) {
         if constexpr (j_is_m) {
           return sys.inertia().solve(q_theta, rhs).eval();
@@ -594,7 +580,45 @@ class moreau_jean {
           return lu.solve(rhs).eval();
         }
       };
-      const vector_type v_free = v - solve(vector_type(Mq * (v - x.v) - h * F));
+      vector_type v_free;
+      if constexpr (j_is_m) {
+        if (it == 1) {
+          v_free_m = x.v + h * solve(sys.force()(t_theta, q_theta, v_theta));
+          r.work.force_evaluations += 1;
+          if (!active.any()) {
+            P.setZero();
+            if (!v_free_m.allFinite()) {
+              r.status = step_status::non_finite;
+              return;
+            }
+            next.v = v_free_m;
+            next.q = x.q + h * ((1.0 - th) * x.v + th * next.v);
+            return;
+          }
+        }
+        v_free = v_free_m;
+      } else {
+        const matrix_nn Mq = sys.inertia().mass(q_theta);
+        // M(q) must be positive definite (the LU of J below would accept an indefinite one
+        // and accelerate the body the wrong way): checked once per step, at the first iterate
+        // of q_{k+θ}, by one Cholesky factorization; a constant inertia checked its M when
+        // built.
+        if constexpr (!Model::inertia_type::is_constant) {
+          if (it == 1) detail::require_positive_definite_mass_matrix(Mq, q_theta);
+        }
+        const vector_type F = sys.force()(t_theta, q_theta, v_theta);
+        matrix_nn J = Mq;
+        if constexpr (detail::force_depends_on_state<force_type>()) {
+          J -= (h * th) * sys.force().jacobian_v(t_theta, q_theta, v_theta) +
+               (h * h * th * th) * sys.force().jacobian_q(t_theta, q_theta, v_theta);
+        }
+        r.work.force_evaluations += 1;
+        if constexpr (detail::has_jacobian_evaluations<force_type>::value) {
+          r.work.force_evaluations += sys.force().jacobian_evaluations(x.q.size());
+        }
+        lu.compute(J);
+        v_free = v - solve(vector_type(Mq * (v - x.v) - h * F));
+      }
       vector_type v_next = v_free;
       if (active.any()) {
         const auto G = sys.constraints().jacobian(q_theta);

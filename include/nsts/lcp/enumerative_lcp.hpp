@@ -2,6 +2,7 @@
 /// @file
 /// Exact LCP backend by enumeration of complementary bases, for a few contacts.
 
+#include <cmath>
 #include <cstdint>
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -101,6 +102,39 @@ struct enumerative_lcp {
     return c;
   }
 
+  // Solves [w00 w01; w10 w11] x = (r0, r1) as Eigen::FullPivLU does: the entry of largest
+  // magnitude (the first in column-major order among equals) is the pivot, the second pivot is
+  // its Schur complement, counted as nonzero when larger than 2ε times the first; with rank 1
+  // the unknown of the second pivot is 0, with rank 0 both are.
+  static void full_piv_solve_2x2(double w00, double w01, double w10, double w11, double r0,
+                                 double r1, double* x) noexcept {
+    const double m[2][2] = {{w00, w01}, {w10, w11}};
+    int pr = 0, pc = 0;
+    double big = std::abs(w00);
+    const int order[3][2] = {{1, 0}, {0, 1}, {1, 1}};  // column-major after (0, 0)
+    for (const auto& rc : order) {
+      if (std::abs(m[rc[0]][rc[1]]) > big) {
+        big = std::abs(m[rc[0]][rc[1]]);
+        pr = rc[0];
+        pc = rc[1];
+      }
+    }
+    x[0] = x[1] = 0.0;
+    if (big == 0.0) return;
+    const int orow = 1 - pr, ocol = 1 - pc;
+    const double u = m[pr][pc];
+    const double l = m[orow][pc] / u;
+    const double schur = m[orow][ocol] - l * m[pr][ocol];
+    const double rp = pr == 0 ? r0 : r1;
+    const double ro = (pr == 0 ? r1 : r0) - l * rp;
+    if (std::abs(schur) > 2.0 * Eigen::NumTraits<double>::epsilon() * big) {
+      x[ocol] = ro / schur;
+      x[pc] = (rp - m[pr][ocol] * x[ocol]) / u;
+    } else {
+      x[pc] = rp / u;
+    }
+  }
+
   template <class MatW, class VecQ>
   static void candidate(const Eigen::MatrixBase<MatW>& W, const Eigen::MatrixBase<VecQ>& q,
                         std::uint32_t support, bounded_vector<MaxN>& z) {
@@ -108,6 +142,36 @@ struct enumerative_lcp {
     z.setZero(n);
     const Eigen::Index k = popcount(support);
     if (k == 0) return;
+    if (k <= 2) {
+      // One or two contacts (the most frequent supports): the full-pivoting LU of W_SS written
+      // out, with Eigen::FullPivLU's pivot order, rank threshold and rank-deficient solve, so
+      // the candidates are those of the general path below at a fraction of its cost.
+      Eigen::Index s[2] = {0, 0};
+      for (Eigen::Index i = 0, a = 0; i < n; ++i)
+        if (support >> i & 1u) s[a++] = i;
+      double zs[2];
+      if (k == 1) {
+        const double a = W.coeff(s[0], s[0]);
+        zs[0] = a != 0.0 ? -q.coeff(s[0]) / a : 0.0;
+      } else {
+        full_piv_solve_2x2(W.coeff(s[0], s[0]), W.coeff(s[0], s[1]), W.coeff(s[1], s[0]),
+                           W.coeff(s[1], s[1]), -q.coeff(s[0]), -q.coeff(s[1]), zs);
+      }
+      if (!(std::isfinite(zs[0]) && (k == 1 || std::isfinite(zs[1])))) {
+        z.setConstant(n, Eigen::NumTraits<double>::quiet_NaN());
+        return;
+      }
+      for (Eigen::Index a = 0; a < k; ++a) z(s[a]) = zs[a];
+      return;
+    }
+    if constexpr (MaxN == dynamic || MaxN > 2) general_candidate(W, q, support, k, z);
+  }
+
+  template <class MatW, class VecQ>
+  static void general_candidate(const Eigen::MatrixBase<MatW>& W,
+                                const Eigen::MatrixBase<VecQ>& q, std::uint32_t support,
+                                Eigen::Index k, bounded_vector<MaxN>& z) {
+    const Eigen::Index n = q.size();
     bounded_matrix<MaxN> Wss(k, k);
     bounded_vector<MaxN> rhs(k);
     Eigen::Index a = 0;

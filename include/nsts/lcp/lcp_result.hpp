@@ -163,16 +163,33 @@ lcp_residual_value lcp_residual(const MatW& W, const Eigen::MatrixBase<VecQ>& q,
     r.absolute = r.scaled = r.relative = inf;
     return r;
   }
+  constexpr int max_n = VecQ::MaxRowsAtCompileTime;
   w.resize(n);
-  w.noalias() = W * z;
-  w += q;
+  s.resize(n);
   if constexpr (detail::has_abs_product<MatW, VecZ>::value) {
+    w.noalias() = W * z;
+    w += q;
     s = W.abs_product(z);
   } else if constexpr (std::is_same_v<typename MatW::StorageKind, Eigen::Sparse>) {
-    s.resize(n);
+    w.noalias() = W * z;
+    w += q;
     s.noalias() = W.cwiseAbs() * z.cwiseAbs();
+  } else if constexpr (max_n != Eigen::Dynamic && max_n <= 4) {
+    // A few contacts: w and s in one pass of scalar loops (the Eigen expressions below cost
+    // more than the arithmetic at these sizes).
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double wi = 0.0, si = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double wij = W.coeff(i, j), zj = z.coeff(j);
+        wi += wij * zj;
+        si += std::abs(wij) * std::abs(zj);
+      }
+      w.coeffRef(i) = wi + q.coeff(i);
+      s.coeffRef(i) = si;
+    }
   } else {
-    s.resize(n);
+    w.noalias() = W * z;
+    w += q;
     s.setZero();
     for (Eigen::Index j = 0; j < n; ++j) s += W.col(j).cwiseAbs() * std::abs(z.coeff(j));
   }

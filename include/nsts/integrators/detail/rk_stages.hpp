@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One RK step of the index-1 dynamics with a constant set of closed contacts (SPEC §6, (64)):
+/// One RK step of the index-1 dynamics with a constant set of closed contacts (the paper's (64)):
 /// the fully implicit stage solver (Newton on the stage accelerations and multipliers) and the
 /// half-explicit one (explicit stages, multipliers from the acceleration-level problem).
 /// Their vectors and matrices come from a work_storage (kept and reused with run-time sizes).
@@ -171,6 +171,9 @@ class rk_implicit_stages {
     const Eigen::Index n = x.q.size();
     const Eigen::Index k = idx.size();
     const Eigen::Index nz = s * (n + k);
+    if constexpr (decoupled_free_stages) {
+      if (k == 0) return integrate_free(ops, x, tau, out, work);
+    }
     const bool reusable =
         jac_valid_ && jac_tau_ == tau && jac_key_.size() == key.size() && (jac_key_ == key).all();
     bool fresh = false;
@@ -228,6 +231,35 @@ class rk_implicit_stages {
   }
 
  private:
+  // A constant inertia and a force of the time alone: with no closed contact the iteration
+  // matrix is block diagonal, δ_ij M, and the stages decouple into M K_i = f(t_i). One pass
+  // solves them (the one Newton iteration from z = 0 of the general path, without assembling
+  // or factorizing the s·n × s·n matrix: for a diagonal inertia the same numbers).
+  static constexpr bool decoupled_free_stages =
+      Model::inertia_type::is_constant &&
+      !force_depends_on_state<typename Model::force_type>();
+
+  step_status integrate_free(const ops_type& ops, const state_type& x, double tau,
+                             rk_step_output<ops_type>& out, work_counters& work) {
+    const Eigen::Index n = x.q.size();
+    auto&& z = sized_.get(&sized_workspace::z, 0);
+    auto&& Fi = ws_.get(&workspace::F);
+    z.resize(s * n);
+    ++work.newton_iterations;
+    for (int i = 0; i < s; ++i) {
+      ops.force(x.t + Tableau::c[i] * tau, x.q, x.v, Fi, work);
+      // (a segment of compile-time size N: see build_jacobian)
+      z.template segment<N>(i * n, n) = ops.model().inertia().solve(x.q, Fi);
+    }
+    if (!z.allFinite()) {
+      jac_valid_ = false;
+      return step_status::newton_not_converged;
+    }
+    finish(x, index_list(), tau, z, out);
+    return out.q.allFinite() && out.v.allFinite() ? step_status::success
+                                                  : step_status::non_finite;
+  }
+
   void build_jacobian(const ops_type& ops, const state_type& x, const index_list& idx,
                       const mask& key, double tau, work_counters& work) {
     const Eigen::Index n = x.q.size();
