@@ -213,12 +213,12 @@ endif()
 
 # The main job (`cmake --workflow --preset main`): build the examples, then let
 # bench/order_table.py run them and print the order table, and bench/precision_work.py +
-# bench/precision_charts.py sweep every integrator and draw the precision-work charts.
+# bench/precision_charts.py sweep every integrator and draw the precision-work charts, and
+# bench/stability_maps.py + bench/stability_projection.py draw the stability atlas's figures.
 # Its figures go to ${_nsts_figures_dir} and its report to ${_nsts_results_md}, beside them (the
 # report links figures/<name>.png): <build>/main-job/ by default, so that building the target
 # leaves the checkout alone; docs/ (the tracked docs/figures/ and docs/results.md) with
-# -DNSTS_MAIN_JOB_UPDATE_DOCS=ON, which the main workflow preset sets. Scripts added to the
-# main job write their figures to ${_nsts_figures_dir} too.
+# -DNSTS_MAIN_JOB_UPDATE_DOCS=ON, which the main workflow preset sets.
 if(NSTS_MAIN_JOB_UPDATE_DOCS)
   set(_nsts_main_job_dir "${PROJECT_SOURCE_DIR}/docs")
 else()
@@ -236,7 +236,12 @@ if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET
     set(_nsts_charts
       COMMAND "${NSTS_PYTHON3}" "${PROJECT_SOURCE_DIR}/bench/precision_charts.py"
               --json "${_nsts_pw_dir}/precision_work.json"
-              --figures "${_nsts_figures_dir}" --results "${_nsts_results_md}")
+              --figures "${_nsts_figures_dir}" --results "${_nsts_results_md}"
+      # The stability atlas's figures (docs/stability.md), from the examples too (seconds).
+      COMMAND "${NSTS_PYTHON3}" "${PROJECT_SOURCE_DIR}/bench/stability_maps.py" --quiet
+              --bin-dir "$<TARGET_FILE_DIR:bouncing_ball>" --figures "${_nsts_figures_dir}"
+      COMMAND "${NSTS_PYTHON3}" "${PROJECT_SOURCE_DIR}/bench/stability_projection.py" --quiet
+              --bin-dir "$<TARGET_FILE_DIR:bouncing_ball>" --figures "${_nsts_figures_dir}")
   else()
     set(_nsts_charts
       COMMAND "${CMAKE_COMMAND}" -E echo

@@ -69,6 +69,7 @@ add_subdirectory(suitesparse)
 add_subdirectory(adaptive)
 add_subdirectory(perf)
 add_subdirectory(sundials)
+add_subdirectory(stability)
 
 # Consumer projects built against nsts (find_package and add_subdirectory); keep last.
 add_subdirectory(install)

@@ -52,8 +52,10 @@ struct rk_moreau_parameters {
   /// trial RK step shows an event is replaced by one Moreau step over the whole of it
   /// (θ = window_theta; counted in critical_windows), and the closing rule's tolerances are
   /// those of a window of length h. That is a valid Moreau–Jean step, but of order 1: the run
-  /// keeps the tableau's order on its smooth phases only, and its error is O(h) (Moreau–Jean's)
-  /// wherever events are. The examples say so on stderr when they are given such a C.
+  /// keeps the tableau's order on its smooth phases only, and its error is O(h) wherever events
+  /// are: 1.7–4 times Moreau–Jean's at the same h on the ball, since a rebound slower than about
+  /// closing_velocity_factor·h·|a| is then taken for rest (docs/stability.md). The examples say
+  /// so on stderr when they are given such a C.
   double C = 1.0;
   /// > 0: lower bound on the window, window_min_factor·ε·max(1, |t|) (below it the event time
   /// is not representable to better than a few ulps of t).
