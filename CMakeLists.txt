@@ -264,5 +264,5 @@ if(NSTS_IS_TOP_LEVEL AND NSTS_BUILD_EXAMPLES AND TARGET bouncing_ball AND TARGET
               "main-job: no python3 found; run tools/setup or set NSTS_PYTHON3"
       COMMAND "${CMAKE_COMMAND}" -E false)
   endif()
-  add_dependencies(main-job bouncing_ball linear_oscillator multibody)
+  add_dependencies(main-job bouncing_ball linear_oscillator multibody lcp_solve)
 endif()

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Stability maps of the smooth phases (docs/stability.md), measured with the example programs.
 
-Runs the already-built examples (linear_oscillator, bouncing_ball, multibody) and draws, each
-measured point on its predicted curve:
+Runs the already-built examples (linear_oscillator, bouncing_ball, multibody, lcp_solve) and
+draws, each measured point on its predicted curve:
 
 - stability_theta.png: Moreau–Jean's energy factor per step against h·ω on the undamped stiff
   oscillator in free flight (k = 1e4, equilibrium 1e6 above the wall), for θ = 0, ¼, ½, ¾, 1, on
@@ -16,10 +16,30 @@ measured point on its predicted curve:
 - stability_gamma.png: the γ-prediction on the bouncing ball: the velocity error of the one step
   across an impact at a fraction σ of the step, against γ (predicted: O(1) below
   γ* = σ + |f|σ²h/(2|v_k|), O(h) above), and the errors of a whole run (h = 0.01, T = 5) against γ.
+- stability_window.png: the window constant C of the Radau IIA 5 hybrid on the ball (h = 1/16,
+  T = 5), C = 1e-30 … 1e20: the L1 error of q (predicted ∝ C below the boundary C = h⁻ᵖ, the
+  order-1 plateau above), the windows of the accumulation (predicted ⌈1 + log₂(1/ε_U)⌉, within
+  1) and the force evaluations; and the 5-ball column's penetration (h = 0.01: round-off below
+  C = h⁻ᵖ, O(h) above).
+- stability_adaptive.png: adaptive Moreau on the ball (T = 5, h₀ = 1e-3, atol = rtol = tol):
+  the L1 error of q against tol for the paper's rule (predicted: a plateau) and the guarded one
+  (falling with tol), and the guarded rule's depth at rest −q(5) against atol (about atol).
+- stability_event_driven.png: where the event-driven integrator stops with event_accumulation
+  (exit 1) before the ball's accumulation at 3, against tol, on the bound 2U⁺/(|a|(1 − ρ)),
+  U⁺ = √(2|a|·10 atol); and the rest heuristic's error (≤ 20 atol, the test's bound). Not
+  drawn (a note on stderr) when the examples were built without the sundials component.
+- stability_lcp.png: lcp_solve on problem files written to a temporary directory: Lemke's pivots
+  on Murty's problem (qᵢ = −(2ⁿ⁺¹ − 2ⁱ)) against n = 2 … 16 (predicted 2ⁿ, the cap
+  max(8192, 100(n + 1)) from n = 14), and the dense PGS's sweeps on the bead column's Delassus
+  matrix (q = −e₀, the all-active problem) against N (predicted ln(1e10)·4N²/π² ≈ 9.3 N², the
+  10⁴-sweep cap from N ≈ 33).
 
 Also prints a table of the window constant C on the ball and on the 5-ball column (windows,
-errors, penetration). Every run must succeed and every measured energy factor must match its
-formula to 1e-6 (relative); otherwise the script exits 1 (2 when a program is missing).
+errors, penetration). Every run must succeed (the event-driven runs without the heuristic must
+end with event_accumulation, exit 1), every measured energy factor must match its formula to
+1e-6 (relative), and every measured boundary, count or slope must agree with the prediction
+docs/stability.md states (the bounds are in each function); otherwise the script exits 1 (2
+when a program is missing).
 
     stability_maps.py [--bin-dir DIR] [--figures DIR] [--quiet]
 
@@ -145,6 +165,8 @@ class Runner:
         self.bin_dir = bin_dir
         self.tmp = tmp
         self.count = 0
+        self.last_stderr = ""
+        self.last_returncode = 0
 
     def run(self, prog, args, csv_out=False, expect_success=True):
         """Runs an example; returns (summary dict, rows of the CSV as float lists or None)."""
@@ -159,6 +181,7 @@ class Runner:
             out = subprocess.run(cmd, capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
         except subprocess.TimeoutExpired:
             raise RunError(f"timeout: {' '.join(cmd)}")
+        self.last_stderr, self.last_returncode = out.stderr, out.returncode
         summary = parse_summary(out.stdout)
         if summary is None:
             raise RunError(f"no summary line ({out.returncode}): {' '.join(cmd)}\n{out.stderr}")
@@ -171,6 +194,20 @@ class Runner:
                 rows = [[float(x) for x in r] for r in list(csv.reader(fh))[1:]]
             os.remove(csv_path)
         return summary, rows
+
+    def run_lcp(self, problem_file, args):
+        """Runs lcp_solve on a problem file; returns (its status line as a dict, exit status).
+        (Its summary is on stderr, z on stdout.)"""
+        cmd = [os.path.join(self.bin_dir, "lcp_solve")] + [str(a) for a in args] + [problem_file]
+        self.count += 1
+        try:
+            out = subprocess.run(cmd, capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            raise RunError(f"timeout: {' '.join(cmd)}")
+        summary = parse_summary(out.stderr)
+        if summary is None or out.returncode not in (0, 1):
+            raise RunError(f"no status line ({out.returncode}): {' '.join(cmd)}\n{out.stderr}")
+        return summary, out.returncode
 
 
 def energy(q, v, k, q_eq):
@@ -463,6 +500,422 @@ def window_table(runner, log):
                f"{float(m['err_q_L1']):.2e})")
 
 
+def window_maps(runner, figures, mismatches, log):
+    """stability_window.png: the ball's L1 error of q, its windows and force evaluations against
+    C (Radau IIA 5 hybrid, h = 1/16, T = 5), and the 5-ball column's penetration (h = 0.01)."""
+    h, p, s, kappa, eps = 0.0625, 5, 2.0, 10.0, 2.0 ** -52
+    boundary = h ** -p                                    # C h^(p+1) = h
+    floor = math.sqrt(2 * s * 64 * eps)                   # √(2sδ_q), δ_q = 64ε (|q| ≤ 1)
+
+    def windows_predicted(C):
+        w = max(min(C * h ** (p + 1), h), 100 * eps * 3.0)  # t ≈ 3: the accumulation
+        eps_u = max(kappa * w * s, floor) + 64 * eps
+        return max(1, math.ceil(1 + math.log2(1 / eps_u)))
+
+    Cs = sorted(set([10.0 ** e for e in range(-30, 21)] +
+                    [10.0 ** (e / 4) for e in range(17, 28) if e % 4]))
+    ball = []
+    for C in Cs:
+        b, _ = runner.run("bouncing_ball", ["--integrator", "rk-moreau", "--tableau", "radau5",
+                                            "--C", repr(C), "--h", h, "--T", 5])
+        ball.append((C, int(b["critical_windows"]), windows_predicted(C), float(b["err_q_L1"]),
+                     int(b["force_evaluations"])))
+    m, _ = runner.run("bouncing_ball", ["--h", h, "--T", 5])
+    err_mj = float(m["err_q_L1"])
+    hc = 0.01
+    col_boundary = hc ** -p
+    col = []
+    for e in list(range(-30, 0, 5)) + list(range(0, 21)):
+        c, _ = runner.run("multibody", ["--scene", "column", "--integrator", "rk-moreau",
+                                        "--tableau", "radau5", "--C", repr(10.0 ** e),
+                                        "--h", hc, "--T", 3])
+        col.append((10.0 ** e, float(c["max_penetration"]), int(c["critical_windows"])))
+
+    by_c = {C: (n, npred, err, fe) for C, n, npred, err, fe in ball}
+    err_top = by_c[1e20][2]
+    for C, n, npred, err, fe in ball:
+        if abs(n - npred) > 1:
+            mismatches.append(f"window C = {C:g}: {n} windows, predicted {npred}")
+        if C >= boundary and (n != 1 or abs(err / err_top - 1) > 1e-9):
+            mismatches.append(f"window C = {C:g} >= h^-p: {n} windows, error {err:.3e} "
+                              f"(predicted 1 window, C = 1e20's {err_top:.3e})")
+    slope = math.log10(by_c[1e4][2] / by_c[1.0][2]) / 4
+    if not 0.9 <= slope <= 1.1:
+        mismatches.append(f"window: error against C from 1 to 1e4 has slope {slope:.3f}, "
+                          f"predicted 1")
+    for C, pen, _ in col:
+        if C <= 1e3 and pen > 1e-12:
+            mismatches.append(f"column C = {C:g}: penetration {pen:.2e}, predicted round-off")
+        if C >= col_boundary and pen < 0.1 * hc:
+            mismatches.append(f"column C = {C:g} >= h^-p: penetration {pen:.2e}, "
+                              f"predicted O(h)")
+    log.append(f"window constant C, ball (radau5 hybrid, h = 1/16, T = 5; boundary h^-p = "
+               f"{boundary:.4g}): C, windows (predicted), err_q_L1, force evaluations")
+    for C, n, npred, err, fe in ball:
+        if C in (1e-30, 1e-6, 1e-3, 1.0, 1e3, 1e4, 1e5, 10 ** 5.5, 1e6, 1e20):
+            log.append(f"  {C:<9.3g} {n:>3} ({npred:>2})  {err:.3e}  {fe}")
+    log.append(f"  slope of the error from C = 1 to 1e4: {slope:.3f} (predicted 1); "
+               f"Moreau–Jean: {err_mj:.3e}")
+    log.append(f"  column (radau5, h = 0.01, boundary {col_boundary:.3g}): max penetration "
+               + ", ".join(f"{C:g}: {pen:.1e}" for C, pen, _ in col
+                           if C in (1e-30, 1.0, 1e6, 1e9, 1e10, 1e20)))
+
+    fig, (ax, ax2, ax3) = plt.subplots(1, 3, figsize=(18, 5.2))
+    cc = [b[0] for b in ball]
+    ax.plot(cc, [b[3] for b in ball], "o", mfc="none", ms=6, label="measured L1 error of q")
+    lc = np.logspace(-3, math.log10(boundary), 50)
+    ax.plot(lc, by_c[1.0][2] * lc, "-", color="C1", lw=1.2,
+            label=f"∝ C (through C = 1; measured slope {slope:.2f})")
+    ax.axhline(err_mj, color="C2", lw=1, ls="--",
+               label=f"Moreau–Jean θ = γ = ½, same h ({err_mj:.3f})")
+    ax.axvline(boundary, color="r", lw=1, ls=":", label=f"boundary C = h⁻⁵ = {boundary:.3g}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("window constant C")
+    ax.set_ylabel("L1 error of q over [0, 5]")
+    ax.set_title("ball, Radau IIA 5 hybrid, h = 1/16: predicted error ∝ C\n"
+                 "below C = h⁻ᵖ, one Moreau step per event (order 1) above")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(True, which="both", alpha=0.3)
+
+    ax2.plot(cc, [b[1] for b in ball], "o", mfc="none", ms=6, color="C0",
+             label="windows (measured)")
+    ax2.plot(cc, [b[2] for b in ball], "-", color="C0", lw=1,
+             label="predicted ⌈1 + log₂(1/ε_U)⌉")
+    ax2.axvline(boundary, color="r", lw=1, ls=":", label="C = h⁻⁵")
+    ax2.set_xscale("log")
+    ax2.set_xlabel("window constant C")
+    ax2.set_ylabel("critical windows of the run")
+    ax2b = ax2.twinx()
+    ax2b.plot(cc, [b[4] for b in ball], "s", ms=4, color="C3", label="force evaluations")
+    ax2b.set_ylabel("force evaluations", color="C3")
+    hs, ls_ = ax2.get_legend_handles_labels()
+    hs2, ls2 = ax2b.get_legend_handles_labels()
+    ax2.legend(hs + hs2, ls_ + ls2, fontsize=8, loc="lower left")
+    c_floor = floor / (kappa * s * h ** (p + 1))
+    ax2.set_title(f"ball: windows of the accumulation, predicted constant (the floor\n"
+                  f"√(2sδ_q)) below C ≈ {c_floor:.2g}: a tiny C never stalls")
+    ax2.grid(True, which="both", alpha=0.3)
+
+    ax3.plot([c[0] for c in col], [c[1] for c in col], "o-", ms=5, mfc="none",
+             label="max penetration (measured)")
+    ax3.axvline(col_boundary, color="r", lw=1, ls=":", label="boundary C = h⁻⁵ = 1e10")
+    ax3.axhline(hc, color="C2", lw=1, ls="--", label="h")
+    ax3.set_xscale("log")
+    ax3.set_yscale("log")
+    ax3.set_xlabel("window constant C")
+    ax3.set_ylabel("max penetration over [0, 3]")
+    ax3.set_title("5-ball column, Radau IIA 5 hybrid, h = 0.01: predicted\n"
+                  "round-off below C = h⁻⁵, Moreau–Jean's O(h) above")
+    ax3.legend(fontsize=8, loc="center left")
+    ax3.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    path = os.path.join(figures, "stability_window.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+# ---- adaptive Moreau -------------------------------------------------------------------------
+
+def adaptive_maps(runner, figures, mismatches, log):
+    """stability_adaptive.png: the L1 error of q against tol for the paper's rule and the guarded
+    one (the ball, T = 5, h0 = 1e-3, atol = rtol = tol), and the guarded rule's depth at rest."""
+    tols = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
+    errs = {"adaptive-moreau-paper": [], "adaptive-moreau": []}
+    work = {"adaptive-moreau-paper": [], "adaptive-moreau": []}
+    for integ in errs:
+        for tol in tols:
+            b, _ = runner.run("bouncing_ball", ["--integrator", integ, "--atol", tol,
+                                                "--rtol", tol, "--h", 1e-3, "--T", 5])
+            errs[integ].append(float(b["err_q_L1"]))
+            work[integ].append(int(b["force_evaluations"]))
+    rest_tols = [3e-2, 1e-2, 3e-3] + tols
+    depth, worst = [], []
+    for tol in rest_tols:
+        b, rows = runner.run("bouncing_ball", ["--integrator", "adaptive-moreau", "--atol", tol,
+                                               "--rtol", tol, "--h", 1e-3, "--T", 5],
+                             csv_out=True)
+        depth.append(-rows[-1][1])
+        worst.append(-float(b["min_q"]))
+
+    paper, guarded = errs["adaptive-moreau-paper"], errs["adaptive-moreau"]
+    for j in (tols.index(1e-6), tols.index(1e-8)):   # the test's plateau criterion
+        if not (paper[j] > 0.1 * paper[0] and paper[j] > 1e-3):
+            mismatches.append(f"adaptive paper's rule tol = {tols[j]:g}: error {paper[j]:.2e} "
+                              f"fell (predicted a plateau above 0.1 x {paper[0]:.2e} and 1e-3)")
+    slope = np.polyfit(np.log10(tols), np.log10(guarded), 1)[0]
+    if any(b >= a for a, b in zip(guarded, guarded[1:])) or not 0.7 <= slope <= 1.3:
+        mismatches.append(f"adaptive guarded rule: errors {guarded} (slope {slope:.2f}): "
+                          f"predicted falling with tol")
+    for tol, d in zip(rest_tols, depth):
+        if not 0.1 <= d / tol <= 1.5 or (tol >= 3e-3 and d / tol < 0.9):
+            mismatches.append(f"adaptive guarded rule tol = {tol:g}: depth at rest {d / tol:.2f} "
+                              f"atol (predicted about atol: [0.1, 1.5], >= 0.9 for tol >= 3e-3)")
+    log.append("adaptive Moreau, ball (T = 5, h0 = 1e-3, atol = rtol = tol): L1 error of q "
+               "(force evaluations), paper's rule | guarded rule")
+    for j, tol in enumerate(tols):
+        log.append(f"  {tol:<6g} {paper[j]:.2e} ({work['adaptive-moreau-paper'][j]:>4}) | "
+                   f"{guarded[j]:.2e} ({work['adaptive-moreau'][j]:>4})")
+    log.append(f"  guarded: fitted slope of the error against tol {slope:.2f}")
+    log.append("  guarded, depth at rest −q(5) / atol: " +
+               ", ".join(f"{t:g}: {d / t:.2f}" for t, d in zip(rest_tols, depth)) +
+               "   (max penetration / atol: " +
+               ", ".join(f"{w / t:.2f}" for t, w in zip(rest_tols, worst)) + ")")
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12.5, 5))
+    ax.plot(tols, paper, "x-", ms=8, color="C3", label="paper's rule (adaptive-moreau-paper)")
+    ax.plot(tols, guarded, "o-", mfc="none", ms=7, color="C0",
+            label=f"guarded rule, the default (adaptive-moreau; slope {slope:.2f})")
+    ax.plot(tols, tols, ":", color="k", lw=1, label="error = tol")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_ylim(top=5.0)
+    ax.invert_xaxis()
+    ax.set_xlabel("tol  (atol = rtol)")
+    ax.set_ylabel("L1 error of q over [0, 5]")
+    ax.set_title("bouncing ball, adaptive Moreau: predicted a plateau for the paper's\n"
+                 "rule (steps jump past impacts), an error falling with tol when guarded")
+    ax.legend(fontsize=8, loc="lower left")
+    ax.grid(True, which="both", alpha=0.3)
+
+    ax2.plot(rest_tols, depth, "o", mfc="none", ms=7, color="C0",
+             label="depth at rest −q(T = 5)")
+    ax2.plot(rest_tols, worst, "^", ms=5, color="C1", label="max penetration of the run")
+    tt = np.array([min(rest_tols), max(rest_tols)])
+    ax2.plot(tt, tt, "-", color="k", lw=1.2, label="penetration = atol (predicted)")
+    ax2.fill_between(tt, 0.1 * tt, 1.5 * tt, color="0.85", label="[0.1, 1.5] atol (the test)")
+    ax2.set_xscale("log")
+    ax2.set_yscale("log")
+    ax2.invert_xaxis()
+    ax2.set_xlabel("atol  (= rtol)")
+    ax2.set_ylabel("depth below the ground")
+    ax2.set_title("guarded rule: predicted at rest about atol below the ground\n"
+                  "(the guard bounds each step's new penetration only)")
+    ax2.legend(fontsize=8, loc="upper right")
+    ax2.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    path = os.path.join(figures, "stability_adaptive.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+# ---- event-driven ----------------------------------------------------------------------------
+
+def event_driven_maps(runner, figures, mismatches, log):
+    """stability_event_driven.png: where the event-driven integrator stops at the ball's Zeno
+    accumulation (t∞ = 3) against tol, and the rest heuristic's error against tol."""
+    a, rho, t_inf = 2.0, 0.5, 3.0
+    tols = [10.0 ** (-e / 2) for e in range(8, 21)]      # 1e-4 … 1e-10
+    # A build without the sundials component rejects the integrator (exit 2): no figure then.
+    probe = subprocess.run([os.path.join(runner.bin_dir, "bouncing_ball"), "--integrator",
+                            "event-driven", "--T", "0.01"], capture_output=True, text=True,
+                           timeout=RUN_TIMEOUT_S)
+    if probe.returncode == 2 and "no SUNDIALS" in probe.stderr:
+        log.append("event-driven: this build has no SUNDIALS (the sundials component): "
+                   "stability_event_driven.png not drawn")
+        print("stability_maps.py: bouncing_ball has no event-driven integrator (no SUNDIALS): "
+              "stability_event_driven.png not drawn", file=sys.stderr)
+        return None
+
+    def bound(tol):                                      # 2U⁺/(|a|(1 − ρ)), U⁺ = √(2|a|·10 atol)
+        return 2 * math.sqrt(2 * a * 10 * tol) / (a * (1 - rho))
+
+    stops, heur = [], []
+    for tol in tols:
+        args = ["--integrator", "event-driven", "--atol", repr(tol), "--rtol", repr(tol),
+                "--h", 1 / 64, "--T", 5]
+        g, _ = runner.run("bouncing_ball", args, expect_success=False)
+        line = [ln for ln in runner.last_stderr.splitlines() if "integration stopped at t =" in ln]
+        if runner.last_returncode != 1 or g.get("status") != "event_accumulation" or not line:
+            raise RunError(f"event-driven tol = {tol:g}: status {g.get('status')} (exit "
+                           f"{runner.last_returncode}), expected event_accumulation (exit 1)")
+        t_stop = float(line[-1].split("t =")[1].split(":")[0])
+        r, _ = runner.run("bouncing_ball", args + ["--rest-heuristic"])
+        stops.append((t_stop, int(g["force_evaluations"])))
+        heur.append((float(r["err_q_inf"]), float(r["err_q_L1"]), int(r["force_evaluations"])))
+        ratio = (t_inf - t_stop) / bound(tol)
+        if not 0 < ratio <= 1.2:
+            mismatches.append(f"event-driven tol = {tol:g}: stops at {t_stop}, 3 − t = "
+                              f"{ratio:.2f} x the predicted bound (the test: within 1.2)")
+        if heur[-1][0] > 20 * tol or heur[-1][2] - stops[-1][1] > 50:
+            mismatches.append(f"event-driven rest heuristic tol = {tol:g}: max q error "
+                              f"{heur[-1][0]:.2e} (bound 20 atol), {heur[-1][2]} force "
+                              f"evaluations against the guard's {stops[-1][1]} (at most 50 more)")
+    log.append("event-driven, ball (atol = rtol = tol, grid 1/64): tol, stop t, (3 − t)/bound "
+               "2U⁺/(|a|(1 − ρ)), rest heuristic max q error / atol, force evaluations "
+               "guard / heuristic")
+    for tol, (t, fe), (eq, _, fh) in zip(tols, stops, heur):
+        log.append(f"  {tol:<8.2g} {t:.6f}  {(t_inf - t) / bound(tol):.2f}  {eq / tol:6.2f}  "
+                   f"{fe} / {fh}")
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12.5, 5))
+    tt = np.logspace(-10, -4, 50)
+    ax.plot(tols, [t_inf - t for t, _ in stops], "o", mfc="none", ms=7,
+            label="measured: 3 − t at event_accumulation")
+    ax.plot(tt, [bound(t) for t in tt], "-", color="C1", lw=1.2,
+            label="predicted bound 2U⁺/(|a|(1 − ρ)), U⁺ = √(2|a|·10 atol)")
+    ax.plot(tt, [rho * bound(t) for t in tt], ":", color="C1", lw=1,
+            label="ρ × the bound (the bounce before was above 10 atol)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.invert_xaxis()
+    ax.set_xlabel("tol  (atol = rtol)")
+    ax.set_ylabel("3 − t_stop  (time short of the accumulation)")
+    ax.set_title("bouncing ball, event-driven (CVODE): predicted stop at most\n"
+                 "2U⁺/(|a|(1 − ρ)) = O(√atol) before t∞ = 3 (Zeno), exit 1")
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(True, which="both", alpha=0.3)
+
+    ax2.plot(tols, [e[0] for e in heur], "o", mfc="none", ms=7, label="max q error on the grid")
+    ax2.plot(tols, [e[1] for e in heur], "s", mfc="none", ms=6, label="L1 error of q")
+    ax2.plot(tt, 10 * tt, "-", color="C2", lw=1.2, label="10 atol (the neglected bounces)")
+    ax2.plot(tt, 20 * tt, "--", color="C3", lw=1, label="20 atol (the test's bound)")
+    ax2.set_xscale("log")
+    ax2.set_yscale("log")
+    ax2.invert_xaxis()
+    ax2.set_xlabel("tol  (atol = rtol)")
+    ax2.set_ylabel("error of q over [0, 5]")
+    ax2.set_title("with --rest-heuristic: reaches T = 5 (success); predicted q error\n"
+                  "≤ 10 atol after the closing, O(atol) over the run")
+    ax2.legend(fontsize=8, loc="upper right")
+    ax2.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    path = os.path.join(figures, "stability_event_driven.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+# ---- LCP backends ----------------------------------------------------------------------------
+
+def write_lcp(path, W, q):
+    """A problem file of lcp_solve (nsts/lcp/lcp_file.hpp): n, then W row by row, then q."""
+    with open(path, "w") as fh:
+        fh.write(f"{len(q)}\n")
+        for row in W:
+            fh.write(" ".join(repr(float(x)) for x in row) + "\n")
+        fh.write(" ".join(repr(float(x)) for x in q) + "\n")
+
+
+def lcp_maps(runner, figures, mismatches, log):
+    """stability_lcp.png: Lemke's pivots on Murty's problem against n, and (dense) PGS's sweeps on
+    the bead column's all-active landing problem against N, each against its cap."""
+    # (a) Murty: M upper triangular, 1 on the diagonal, 2 above; qᵢ = −(2ⁿ⁺¹ − 2ⁱ) (i = 1..n):
+    # exactly 2ⁿ pivots (tests/lcp/lcp_catalogue.hpp, murty(n, true)); q = −𝟙 (murty(n, false),
+    # all ratios tie) takes 2. Cap: lemke_lcp::pivot_limit, max(8192, 100(n + 1)).
+    ns = list(range(2, 17))
+    murty = []
+    for n in ns:
+        M = [[1.0 if i == j else (2.0 if j > i else 0.0) for j in range(n)] for i in range(n)]
+        path = os.path.join(runner.tmp, f"murty{n}.lcp")
+        write_lcp(path, M, [-(2.0 ** (n + 1) - 2.0 ** (i + 1)) for i in range(n)])
+        r, _ = runner.run_lcp(path, ["--solver", "lemke"])
+        write_lcp(path, M, [-1.0] * n)
+        e, _ = runner.run_lcp(path, ["--solver", "lemke"])
+        cap = max(8192, 100 * (n + 1))
+        murty.append((n, int(r["iterations"]), r["status"], cap, int(e["iterations"]),
+                      e["status"]))
+        expected = ("solved", 2 ** n) if 2 ** n <= cap else ("iteration_limit", cap)
+        if (r["status"], int(r["iterations"])) != expected:
+            mismatches.append(f"Lemke on Murty n = {n}: {r['status']} after {r['iterations']} "
+                              f"pivots, predicted {expected[0]} after {expected[1]}")
+        if e["status"] != "solved":
+            mismatches.append(f"Lemke on Murty q = -1, n = {n}: {e['status']}")
+
+    # (b) PGS on the bead column (bead_column.hpp, m = 1): W = tridiag(−1, 2, −1), W₀₀ = 1; the
+    # all-active problem of the column at rest under its load, q = −e₀ (the ground contact; the
+    # solution zᵢ = N − i), from z = 0, lcp_solve's dense pgs (pgs_lcp: the PSOR engine,
+    # tolerance 1e-10 and cap 10⁴ of sparse_pgs_lcp, which the stepper uses).
+    cap_sweeps = 10000
+    Ns = [2, 3, 4, 5, 6, 8, 10, 12, 15, 18, 20, 22, 25, 28, 30, 31, 32, 33, 34, 35, 36, 37, 38,
+          40, 44, 48]
+    per_n2 = math.log(1e10) * 4 / math.pi ** 2         # ≈ 9.33
+    n_pred = math.sqrt(cap_sweeps / per_n2)            # ≈ 33
+    pgs = []
+    for N in Ns:
+        W = [[0.0] * N for _ in range(N)]
+        for i in range(N):
+            W[i][i] = 2.0 if i else 1.0
+            if i:
+                W[i][i - 1] = -1.0
+            if i < N - 1:
+                W[i][i + 1] = -1.0
+        path = os.path.join(runner.tmp, f"bead{N}.lcp")
+        write_lcp(path, W, [-1.0] + [0.0] * (N - 1))
+        r, rc = runner.run_lcp(path, ["--solver", "pgs"])
+        pgs.append((N, int(r["iterations"]), r["status"], rc))
+        if r["status"] == "solved":
+            if not 0.5 <= int(r["iterations"]) / (per_n2 * N * N) <= 1.2:
+                mismatches.append(f"PGS N = {N}: {r['iterations']} sweeps, predicted "
+                                  f"{per_n2:.2f} N^2 (the test: within [0.5, 1.2] of it)")
+        elif int(r["iterations"]) != cap_sweeps or rc != 1:
+            mismatches.append(f"PGS N = {N}: {r['status']} after {r['iterations']} sweeps "
+                              f"(exit {rc}): predicted a failure at the cap {cap_sweeps}")
+    first_fail = next((N for N, _, st, _ in pgs if st != "solved"), None)
+    if first_fail is None or abs(first_fail - n_pred) > 3 or \
+            any(st == "solved" for N, _, st, _ in pgs if N > first_fail):
+        mismatches.append(f"PGS: first failing N = {first_fail} (and every larger N must fail), "
+                          f"predicted N ≈ {n_pred:.1f}")
+    log.append("LCP, Lemke on Murty's problem (lcp_solve --solver lemke): n, pivots, status "
+               "(q = −(2ⁿ⁺¹ − 2ⁱ)); q = −𝟙: pivots")
+    for n, piv, st, cap, pe, ste in murty:
+        log.append(f"  {n:<3} {piv:>5} {st:<16} (2^n = {2 ** n}, cap {cap});  q = −1: {pe} {ste}")
+    log.append(f"LCP, dense PGS (lcp_solve --solver pgs) on the bead column's W, q = −e₀: N, "
+               f"sweeps, sweeps/N², status (predicted {per_n2:.2f} N², cap {cap_sweeps} from "
+               f"N ≈ {n_pred:.1f})")
+    for N, sw, st, _ in pgs:
+        log.append(f"  {N:<3} {sw:>5} {sw / N ** 2:5.2f} {st}")
+    log.append(f"  first failing N: {first_fail}")
+
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12.5, 5))
+    nn = np.array(ns)
+    ax.plot(nn, 2.0 ** nn, "-", color="C1", lw=1.2, label="predicted 2ⁿ pivots")
+    ax.plot(nn, [max(8192, 100 * (n + 1)) for n in ns], "--", color="r", lw=1,
+            label="default cap max(8192, 100(n + 1))")
+    ok = [(n, p) for n, p, st, *_ in murty if st == "solved"]
+    bad = [(n, p) for n, p, st, *_ in murty if st != "solved"]
+    ax.plot([n for n, _ in ok], [p for _, p in ok], "o", mfc="none", ms=7, color="C0",
+            label="measured: solved")
+    ax.plot([n for n, _ in bad], [p for _, p in bad], "x", ms=9, color="r",
+            label="measured: iteration_limit")
+    ax.plot(nn, [m[4] for m in murty], "s", ms=4, color="0.5", label="q = −𝟙 (ties): 2 pivots")
+    ax.set_yscale("log", base=2)
+    ax.set_xlabel("n")
+    ax.set_ylabel("Lemke pivots")
+    ax.legend(fontsize=8, loc="center right")
+    ax.set_title("Lemke on Murty's problem (qᵢ = −(2ⁿ⁺¹ − 2ⁱ)): predicted 2ⁿ pivots,\n"
+                 "solved for n ≤ 13, iteration_limit at the 8192-pivot cap from n = 14")
+    ax.grid(True, which="both", alpha=0.3)
+
+    NN = np.arange(2, 49)
+    ax2.plot(NN, per_n2 * NN ** 2, "-", color="C1", lw=1.2,
+             label=f"predicted ln(1e10)·4N²/π² = {per_n2:.2f} N²")
+    ax2.axhline(cap_sweeps, color="r", ls="--", lw=1, label="sweep cap 10⁴")
+    ax2.axvline(n_pred, color="C1", ls=":", lw=1, label=f"predicted boundary N ≈ {n_pred:.1f}")
+    ok = [(N, s) for N, s, st, _ in pgs if st == "solved"]
+    bad = [(N, s, st) for N, s, st, _ in pgs if st != "solved"]
+    ax2.plot([N for N, _ in ok], [s for _, s in ok], "o", mfc="none", ms=6, color="C0",
+             label="measured: solved")
+    ax2.plot([N for N, _, _ in bad], [s for _, s, _ in bad], "x", ms=8, color="r",
+             label="measured: failed at the cap (" +
+             ", ".join(sorted({st for *_, st in bad})) + ")")
+    ax2.set_yscale("log")
+    ax2.set_xlabel("N (beads = contacts)")
+    ax2.set_ylabel("PGS sweeps")
+    ax2.set_title(f"dense PGS, bead column's W (tridiag, W₀₀ = 1/m), q = −e₀: predicted\n"
+                  f"≈ {per_n2:.1f} N² sweeps, cap from N ≈ {n_pred:.0f}; "
+                  f"measured first failure N = {first_fail}")
+    ax2.legend(fontsize=8, loc="lower right")
+    ax2.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    path = os.path.join(figures, "stability_lcp.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bin-dir", default=os.path.join(ROOT, "build", "release", "examples"),
@@ -471,7 +924,7 @@ def main():
                     help="output directory of the PNGs (default docs/figures)")
     ap.add_argument("--quiet", action="store_true", help="print only the figures' paths")
     a = ap.parse_args()
-    for prog in ("linear_oscillator", "bouncing_ball", "multibody"):
+    for prog in ("linear_oscillator", "bouncing_ball", "multibody", "lcp_solve"):
         path = os.path.join(a.bin_dir, prog)
         if not (os.path.isfile(path) and os.access(path, os.X_OK)):
             print(f"stability_maps.py: {path}: no such example program (build it first)",
@@ -487,6 +940,12 @@ def main():
             paths.append(p)
             paths.append(gamma_maps(runner, a.figures, mismatches, log))
             window_table(runner, log)
+            paths.append(window_maps(runner, a.figures, mismatches, log))
+            paths.append(adaptive_maps(runner, a.figures, mismatches, log))
+            p = event_driven_maps(runner, a.figures, mismatches, log)
+            if p is not None:
+                paths.append(p)
+            paths.append(lcp_maps(runner, a.figures, mismatches, log))
         except RunError as e:
             print(f"stability_maps.py: a run failed: {e}", file=sys.stderr)
             return 1
