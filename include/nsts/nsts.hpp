@@ -36,10 +36,12 @@
 #include <nsts/lcp/sparse_pgs_lcp.hpp>
 
 #include <nsts/integrators/adaptive_moreau.hpp>
+#include <nsts/integrators/default_backend.hpp>
 #include <nsts/integrators/half_explicit_rk_moreau.hpp>
 #include <nsts/integrators/moreau_jean.hpp>
 #include <nsts/integrators/moreau_jean_projected.hpp>
 #include <nsts/integrators/rk_moreau.hpp>
+#include <nsts/integrators/rk_moreau_hybrid.hpp>
 #include <nsts/integrators/tableaux.hpp>
 
 #include <nsts/integrate/integrate_adaptive.hpp>

@@ -76,6 +76,25 @@ TEST(IntegrateAdaptive, EndsExactlyAtTAndTheStepsAreObservable) {
   }
 }
 
+// An observer returning false ends the run at the accepted step where it did (here the first
+// state past the ball's first impact at t = 1): success, stopped_by_observer, x that state.
+TEST(IntegrateAdaptive, ObserverReturningFalseEndsTheRun) {
+  ball_stepper st(nsts::scenes::make_bouncing_ball(), tolerance(1e-6));
+  state<1> x = nsts::scenes::bouncing_ball_initial_state();
+  long seen = 0;
+  const auto until_the_impact = [&seen](const state<1>& y) {
+    ++seen;
+    return y.t < 1.0;
+  };
+  const auto res = nsts::integrate_adaptive(st, x, 5.0, 1e-3, until_the_impact);
+  ASSERT_TRUE(res.ok()) << nsts::to_string(res.status);
+  EXPECT_TRUE(res.stopped_by_observer);
+  EXPECT_GE(x.t, 1.0);
+  EXPECT_LT(x.t, 1.1);
+  EXPECT_EQ(res.t, x.t);
+  EXPECT_EQ(seen, res.steps + 1);  // t₀ and every accepted step, none after the stop
+}
+
 TEST(IntegrateAdaptive, StepGrowsByAlphaMaxInFreeFlight) {
   // θ = 1/2 is exact in free flight: every step in the air is 5 times the previous one.
   ball_stepper st(nsts::scenes::make_bouncing_ball(), tolerance(1e-6));

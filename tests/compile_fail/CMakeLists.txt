@@ -10,3 +10,8 @@ function(nsts_compile_fail name message)
 endfunction()
 
 nsts_compile_fail(inertia_without_solve "Inertia concept: missing `solve\\(q, b\\)`")
+nsts_compile_fail(tableau_without_order "Tableau concept: missing `static constexpr int order`")
+nsts_compile_fail(implicit_tableau_half_explicit
+                  "half_explicit_rk_moreau needs an explicit tableau")
+nsts_compile_fail(energy_monitor_without_potential
+                  "energy_monitor: the model's force has no `potential\\(q\\)`")

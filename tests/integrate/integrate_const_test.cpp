@@ -208,6 +208,49 @@ TEST(IntegrateConst, EmptySpan) {
   EXPECT_EQ(obs.t[0], 3.0);
 }
 
+// An observer returning false ends the run where it saw the state: success, stopped_by_observer,
+// the time and step count of that state; a void observer never stops it.
+struct stop_at {
+  double t_stop;
+  std::vector<double> t;
+  bool operator()(const nsts::state<1>& x) {
+    t.push_back(x.t);
+    return x.t < t_stop;
+  }
+};
+
+TEST(IntegrateConst, ObserverReturningFalseEndsTheRun) {
+  stub_stepper s;
+  auto x = initial_state(0.0);
+  stop_at obs{0.35, {}};
+  const nsts::integrate_result r = nsts::integrate_const(s, x, 1.0, 0.1, obs);
+  EXPECT_TRUE(r.ok());
+  EXPECT_TRUE(r.stopped_by_observer);
+  EXPECT_EQ(r.steps, 4);  // t = 0.4 is the first state at or past 0.35
+  EXPECT_EQ(r.t, 0.4);
+  EXPECT_EQ(x.t, 0.4);
+  EXPECT_EQ(s.h_seen.size(), 4u);  // no step after the stop
+  EXPECT_EQ(obs.t.back(), 0.4);
+  EXPECT_EQ(r.work.force_evaluations, 4 * 2);
+  // Refused at t0: no step at all.
+  stub_stepper s0;
+  auto x0 = initial_state(0.0);
+  stop_at at_start{-1.0, {}};
+  const nsts::integrate_result r0 = nsts::integrate_const(s0, x0, 1.0, 0.1, at_start);
+  EXPECT_TRUE(r0.ok());
+  EXPECT_TRUE(r0.stopped_by_observer);
+  EXPECT_EQ(r0.steps, 0);
+  EXPECT_EQ(r0.t, 0.0);
+  EXPECT_TRUE(s0.h_seen.empty());
+  // A run that no observer stops does not say it was stopped.
+  stub_stepper s1;
+  auto x1 = initial_state(0.0);
+  stop_at never{2.0, {}};
+  const nsts::integrate_result r1 = nsts::integrate_const(s1, x1, 1.0, 0.1, never);
+  EXPECT_FALSE(r1.stopped_by_observer);
+  EXPECT_EQ(r1.steps, 10);
+}
+
 TEST(IntegrateConst, FailureStopsTheLoop) {
   stub_stepper s;
   s.fail_at = 3;  // the fourth step fails

@@ -243,6 +243,21 @@ TEST(ObserveAll, FansOutInOrder) {
   EXPECT_EQ(log2, (std::vector<std::string>{"e@7", "c@7", "d@7"}));
 }
 
+// observe_all ends the run when one of its observers returns false, after calling every one.
+TEST(ObserveAll, StopsWhenOneObserverSaysSoAfterCallingEveryOne) {
+  nsts_test::stub_stepper s;
+  auto x = nsts_test::initial_state(0.0);
+  nsts::trajectory<1> traj;
+  const auto stop_at_two_tenths = [](const state<1>& y) { return y.t < 0.2 - 1e-12; };
+  const auto r =
+      nsts::integrate_const(s, x, 1.0, 0.1, nsts::observe_all(stop_at_two_tenths, traj));
+  EXPECT_TRUE(r.ok());
+  EXPECT_TRUE(r.stopped_by_observer);
+  EXPECT_EQ(r.steps, 2);
+  EXPECT_EQ(traj.size(), 3u);  // t = 0, 0.1 and the stopping state 0.2, recorded all the same
+  EXPECT_DOUBLE_EQ(traj.times().back(), 0.2);
+}
+
 TEST(ObserveAll, HoldsReferencesToTheObservers) {
   nsts_test::stub_stepper s;
   auto x = nsts_test::initial_state(0.0);

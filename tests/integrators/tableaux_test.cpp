@@ -136,3 +136,21 @@ TEST(Tableaux, CollocationNodesAreTheTextbookOnes) {
 }
 
 }  // namespace
+
+// The Tableau concept's detection: every tableau of tableaux.hpp models it, a type missing one
+// member does not (the hybrids' static_assert then names it: tests/compile_fail).
+struct tableau_without_c {
+  static constexpr int stages = 1;
+  static constexpr int order = 1;
+  static constexpr bool is_explicit = true;
+  static constexpr bool stiffly_accurate = false;
+  static constexpr double A[1][1] = {{0.0}};
+  static constexpr double b[1] = {1.0};
+};
+static_assert(nsts::is_tableau_v<nsts::radau_iia_3> && nsts::is_tableau_v<nsts::radau_iia_5>);
+static_assert(nsts::is_tableau_v<nsts::lobatto_iiia_2> && nsts::is_tableau_v<nsts::lobatto_iiia_4>);
+static_assert(nsts::is_tableau_v<nsts::lobatto_iiia_6> && nsts::is_tableau_v<nsts::heun>);
+static_assert(nsts::is_tableau_v<nsts::explicit_euler> && nsts::is_tableau_v<nsts::kutta3>);
+static_assert(nsts::is_tableau_v<nsts::classical_rk4> &&
+              nsts::is_tableau_v<nsts::dormand_prince_5>);
+static_assert(!nsts::is_tableau_v<tableau_without_c> && !nsts::is_tableau_v<int>);

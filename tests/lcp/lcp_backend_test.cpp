@@ -1,9 +1,10 @@
-// Unit tests of lcp/lcp_backend.hpp: the backend concept's detection, the default backend
-// chosen from the contact count, and a contract every backend must meet on one-contact
-// problems (status "solved" exactly when a solution exists, z always finite, a solved z passes
+// Unit tests of lcp/lcp_backend.hpp (the backend concept's detection), of
+// integrators/default_backend.hpp (the default backend chosen from the contact count), and a
+// contract every backend must meet on one-contact problems (status "solved" exactly when a solution exists, z always finite, a solved z passes
 // the shared residual, the reported residual is the shared one).
 
 #include "nsts/lcp/lcp_backend.hpp"
+#include "nsts/integrators/default_backend.hpp"
 
 #include <gtest/gtest.h>
 

@@ -401,4 +401,73 @@ TEST(SceneMethods, PendulumHybridsFinish) {
   });
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// reset(): a stepper used for one run and reset takes, from a new start, the steps of a new
+// stepper bit for bit, work counters included. The new start is where the first run ended (the
+// column at rest, every contact closed) with its clock set back: without reset, Moreau–Jean's
+// LCP would start from the resting impulses (Lemke's warm start: fewer pivots than a new
+// stepper's), and a hybrid would report the first run's contact set, multipliers and impulses.
+
+template <class Stepper, class Model, class Step>
+long steps_differing_after_reset(const Model& model,
+                                 const nsts::state<Model::dofs_at_compile_time>& x0, double h,
+                                 double T, Step step, bool reset) {
+  Stepper used(model);
+  auto x = x0;
+  while (x.t < T - 1e-12) {
+    if (!step(used, x, h).ok()) return -1;
+  }
+  if (reset) used.reset();
+  x.t = 0.0;  // the new start: the first run's end state, its clock set back
+  Stepper fresh(model);
+  auto a = x, b = x;
+  long differing = 0;
+  for (int k = 0; k < 50; ++k) {
+    const step_result ra = step(used, a, h), rb = step(fresh, b, h);
+    differing += ra.status != rb.status || a.q != b.q || a.v != b.v || a.t != b.t ||
+                 ra.work.lcp_iterations != rb.work.lcp_iterations ||
+                 ra.work.newton_iterations != rb.work.newton_iterations ||
+                 ra.work.force_evaluations != rb.work.force_evaluations;
+  }
+  return differing;
+}
+
+TEST(SceneMethods, ResetMakesAUsedStepperStepAsANewOne) {
+  const auto step = [](auto& s, auto& x, double h) { return s.step(x, h); };
+  const auto advance = [](auto& s, auto& x, double h) { return s.advance(x, h); };
+  const column_scene c;
+  const auto both = [&](auto stepper, const char* name, auto how, bool warm_start_shows) {
+    using S = decltype(stepper);
+    EXPECT_EQ(steps_differing_after_reset<S>(c.model, c.x0, column_h, column_T, how, true), 0)
+        << name;
+    // The check can fail: without reset the warm start shows in the work counters.
+    if (warm_start_shows) {
+      EXPECT_GT(steps_differing_after_reset<S>(c.model, c.x0, column_h, column_T, how, false),
+                0)
+          << name;
+    }
+  };
+  both(nsts::moreau_jean<column_model>(c.model), "moreau", step, true);
+  // (The projected variant never rests on this column: its end state has no warm start to
+  // show.)
+  both(nsts::moreau_jean_projected<column_model>(c.model), "moreau-projected", step, false);
+  both(nsts::adaptive_moreau<column_model>(c.model), "adaptive-moreau", advance, true);
+  for_each_hybrid([&](auto method, const char* name, bool euler) {
+    using S = typename decltype(method)::template stepper<column_model>;
+    S used(c.model);
+    auto x = c.x0;
+    while (x.t < column_T - 1e-12) ASSERT_TRUE(used.step(x, column_h).ok()) << name;
+    if (!euler) {
+      ASSERT_TRUE(used.closed_contacts().all()) << name << ": rests";
+    }
+    used.reset();
+    EXPECT_FALSE(used.closed_contacts().any()) << name;
+    EXPECT_EQ(used.multiplier().cwiseAbs().maxCoeff(), 0.0) << name;
+    EXPECT_EQ(used.impulse().cwiseAbs().maxCoeff(), 0.0) << name;
+    EXPECT_EQ(steps_differing_after_reset<S>(c.model, c.x0, column_h, column_T, step, true), 0)
+        << name;
+  });
+}
+
 }  // namespace

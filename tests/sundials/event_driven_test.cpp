@@ -82,6 +82,22 @@ TEST(EventDriven, CountersAddUp) {
   EXPECT_EQ(r.work.critical_windows, 0);
 }
 
+// An observer returning false ends the run at that output time: success, stopped_by_observer,
+// the steps CVODE took up to there; the first impact (t = 1) is behind it.
+TEST(EventDriven, ObserverReturningFalseEndsTheRun) {
+  event_driven<ball_model> s(ball());
+  state<1> x = at(0.0, 1.0, 0.0);
+  const auto until_one_and_a_half = [](const state<1>& y) { return y.t < 1.5; };
+  const nsts::integrate_result r =
+      nsts::integrate_event_driven(s, x, 5.0, 0.25, until_one_and_a_half);
+  ASSERT_TRUE(r.ok()) << nsts::to_string(r.status);
+  EXPECT_TRUE(r.stopped_by_observer);
+  EXPECT_EQ(r.t, 1.5);
+  EXPECT_EQ(x.t, 1.5);
+  EXPECT_EQ(r.steps, s.steps());
+  EXPECT_EQ(s.impact_times().size(), 1u);
+}
+
 // Output times come from CVODE's dense output and cost nothing: the ball through its
 // accumulation and at rest (rest heuristic, its closed contact's root function λ needs a force
 // evaluation) on a 1/64 and a 2⁻¹⁰ grid takes the same CVODE steps and the same evaluations,

@@ -83,6 +83,8 @@ struct integrate_result {
   long steps = 0;                             ///< successful steps
   double t = 0.0;                             ///< time reached
   work_counters work;  ///< summed over the successful steps (integrate_adaptive: every attempt)
+  /// An observer returned false: the run ended early, at `t`, with status success.
+  bool stopped_by_observer = false;
   bool ok() const noexcept { return status == step_status::success; }
 };
 

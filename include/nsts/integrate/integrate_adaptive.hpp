@@ -20,7 +20,8 @@ namespace nsts {
 /// accepted step that was meant to be the last one `x.t` is set to `T` exactly. The stepper
 /// may accept a shorter step than tried (rejections); the loop goes on from where it ended.
 /// `observer(x)` is called at `t_0` and after every accepted step (the accepted step sizes are
-/// the differences of the observed times, and `stepper.last_step()`).
+/// the differences of the observed times, and `stepper.last_step()`); an observer returning
+/// false ends the run there (`stopped_by_observer`, status success; see integrate_const).
 ///
 /// Stops with a status (x holds the last good state, the result the time reached): the
 /// stepper's failure (step_too_small, too_many_rejections, lcp_failed, …), or step_too_small
@@ -39,7 +40,10 @@ integrate_result integrate_adaptive(Stepper& stepper, State& x, double T, double
   detail::require(std::isfinite(T) && T >= x.t, "T", T, "must be finite and >= the initial time");
   integrate_result res;
   res.t = x.t;
-  observer(static_cast<const State&>(x));
+  if (!detail::observe(observer, static_cast<const State&>(x))) {
+    res.stopped_by_observer = true;
+    return res;
+  }
   double h = h0;
   while (x.t < T) {
     const double left = T - x.t;
@@ -60,7 +64,10 @@ integrate_result integrate_adaptive(Stepper& stepper, State& x, double T, double
     if (last && stepper.last_step() == ht) x.t = T;
     ++res.steps;
     res.t = x.t;
-    observer(static_cast<const State&>(x));
+    if (!detail::observe(observer, static_cast<const State&>(x))) {
+      res.stopped_by_observer = true;
+      break;
+    }
     h = stepper.next_step();
   }
   return res;

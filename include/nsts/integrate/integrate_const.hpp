@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <nsts/core/errors.hpp>
 #include <nsts/core/status.hpp>
 
@@ -47,13 +48,32 @@ struct null_observer {
   void operator()(const State&) const noexcept {}
 };
 
+namespace detail {
+
+/// Calls `observer(x)` and tells whether the run goes on. An observer returning void always
+/// lets it go on; one returning bool (or anything convertible to it) ends the run early by
+/// returning false (the loops then return with `stopped_by_observer` set).
+template <class Observer, class State>
+bool observe(Observer& observer, const State& x) {
+  if constexpr (std::is_void_v<decltype(observer(x))>) {
+    observer(x);
+    return true;
+  } else {
+    return static_cast<bool>(observer(x));
+  }
+}
+
+}  // namespace detail
+
 /// Integrates from `x.t` to `T` with constant steps: `t_k = t_0 + k·h`, computed by
 /// multiplication (no drift), for `k = 0 … n` with `n = ⌈(T − t_0)/h⌉` (a slack of a few ulps
 /// keeps `T = t_0 + n·h` from adding a tiny last step); the last step is shortened to end
 /// exactly at `T` when `h` does not divide `T − t_0`. Every other step is taken with exactly
-/// `h`, and the state's time is reset to the grid time `t_k` after each step. `observer(x)` is called at `t_0` and
-/// after each successful step. A failed step ends the run: `x` holds the last good state and
-/// the result carries the failure status and the time reached.
+/// `h`, and the state's time is reset to the grid time `t_k` after each step. `observer(x)` is
+/// called at `t_0` and after each successful step; an observer that returns bool ends the run
+/// by returning false (the result then has `stopped_by_observer`, status success, `t` and
+/// `steps` where it stopped, `x` the state it saw last). A failed step ends the run: `x` holds
+/// the last good state and the result carries the failure status and the time reached.
 ///
 /// @tparam Stepper models the Stepper concept: `step_result step(state&, double h)`.
 /// Throws nsts::invalid_argument for h ≤ 0 or T < t_0 (naming them), and for a step count
@@ -66,7 +86,10 @@ integrate_result integrate_const(Stepper& stepper, State& x, double T, double h,
   const long n = constant_step_count(t0, T, h);
   integrate_result res;
   res.t = t0;
-  observer(static_cast<const State&>(x));
+  if (!detail::observe(observer, static_cast<const State&>(x))) {
+    res.stopped_by_observer = true;
+    return res;
+  }
   for (long k = 0; k < n; ++k) {
     const double t_next = k + 1 == n ? T : t0 + static_cast<double>(k + 1) * h;
     // Every step but a shortened last one is exactly h, so steppers that cache h-dependent
@@ -82,7 +105,10 @@ integrate_result integrate_const(Stepper& stepper, State& x, double T, double h,
     ++res.steps;
     res.work += r.work;
     res.t = x.t;
-    observer(static_cast<const State&>(x));
+    if (!detail::observe(observer, static_cast<const State&>(x))) {
+      res.stopped_by_observer = true;
+      break;
+    }
   }
   return res;
 }

@@ -13,6 +13,8 @@
 #include <vector>
 #include <nsts/core/errors.hpp>
 #include <nsts/core/state.hpp>
+#include <nsts/integrate/integrate_const.hpp>
+#include <nsts/model/concepts.hpp>
 
 namespace nsts {
 
@@ -88,11 +90,18 @@ class csv_writer {
 /// must have a potential: no_force, constant_force, linear_force with a constant load).
 template <class Model>
 class energy_monitor {
+  static constexpr bool has_potential =
+      detail::has_potential<typename Model::force_type>::value;
+  static_assert(has_potential,
+                "energy_monitor: the model's force has no `potential(q)`, so its mechanical "
+                "energy is not defined (no_force, constant_force and linear_force with a "
+                "constant load have one)");
+
  public:
   explicit energy_monitor(const Model& model) : model_(&model) {}
   template <class State>
   void operator()(const State& x) {
-    energy_.push_back(model_->energy(x.q, x.v));
+    if constexpr (has_potential) energy_.push_back(model_->energy(x.q, x.v));
   }
   const std::vector<double>& energies() const noexcept { return energy_; }
   /// Largest increase of the energy over one step (≤ 0 when the energy never rises).
@@ -107,14 +116,18 @@ class energy_monitor {
   std::vector<double> energy_;
 };
 
-/// Calls every observer it holds, in order: `observe_all(a, b)` (holds references).
+/// Calls every observer it holds, in order: `observe_all(a, b)` (holds references). Returns
+/// false, which ends the run, when one of them did (each is called all the same, so that every
+/// observer sees the last state).
 template <class... Observers>
 class observer_list {
  public:
   explicit observer_list(Observers&... obs) : obs_(obs...) {}
   template <class State>
-  void operator()(const State& x) {
-    std::apply([&x](auto&... o) { (o(x), ...); }, obs_);
+  bool operator()(const State& x) {
+    bool go_on = true;
+    std::apply([&](auto&... o) { ((go_on = detail::observe(o, x) && go_on), ...); }, obs_);
+    return go_on;
   }
 
  private:

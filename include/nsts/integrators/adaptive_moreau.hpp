@@ -13,7 +13,7 @@
 #include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
 #include <nsts/integrators/moreau_jean.hpp>
-#include <nsts/lcp/lcp_backend.hpp>
+#include <nsts/integrators/default_backend.hpp>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -219,6 +219,16 @@ class adaptive_moreau {
   bool last_step_had_event() const noexcept { return last_event_; }
   /// Impulse over the last accepted step: the sum of its two half-steps' P.
   const contact_vector& impulse() const noexcept { return impulse_; }
+  /// Forgets the last steps (the warm starts of both Moreau–Jean steppers, the last step, its
+  /// error and the controller's proposal): the next call is the one a new stepper would make.
+  void reset() {
+    full_.reset();
+    half_.reset();
+    impulse_.setZero(full_.model().contacts());
+    last_step_ = next_step_ = last_error_ = std::numeric_limits<double>::quiet_NaN();
+    last_rejections_ = 0;
+    last_event_ = false;
+  }
 
   /// The factor (60) with this stepper's α, α_min, α_max, for a step with or without an event.
   double step_factor(double err, bool event) const noexcept {

@@ -4,12 +4,7 @@
 /// the smooth phases, the multipliers of each stage from the acceleration-level problem on the
 /// closed contacts; the event handling of rk_moreau.
 
-#include <nsts/integrators/detail/rk_event_core.hpp>
-#include <nsts/integrators/detail/rk_parameters.hpp>
-#include <nsts/integrators/detail/rk_stages.hpp>
-#include <nsts/integrators/tableaux.hpp>
-#include <nsts/lcp/lcp_backend.hpp>
-#include <utility>
+#include <nsts/integrators/rk_moreau_hybrid.hpp>
 
 namespace nsts {
 
@@ -34,35 +29,6 @@ namespace nsts {
 /// @tparam Model a mechanical_system. @tparam Tableau an explicit tableau of tableaux.hpp
 ///   (A strictly lower triangular; checked at compile time). @tparam Backend an LCP backend.
 template <class Model, class Tableau, class Backend = default_lcp_backend_t<Model>>
-class half_explicit_rk_moreau final : public detail::rk_event_stepper<Model, Backend> {
-  using base = detail::rk_event_stepper<Model, Backend>;
-  using stages_type = detail::rk_explicit_stages<Model, Backend, Tableau>;
-
- public:
-  using tableau_type = Tableau;
-
-  /// Validates `p` (nsts::invalid_argument naming the parameter).
-  explicit half_explicit_rk_moreau(Model model, const rk_moreau_parameters& p = {},
-                                   Backend backend = {})
-      : base(std::move(model), p, std::move(backend), Tableau::order,
-             stages_type::needs_start_acceleration) {
-    if constexpr (!base::ops_type::fixed_sizes) {
-      stages_.reserve(this->model().dofs(), this->model().contacts());
-    }
-  }
-
- private:
-  step_status integrate_stages(const typename base::ops_type& ops, const rk_moreau_parameters& p,
-                               const typename base::state_type& x,
-                               const typename base::index_list& idx,
-                               const typename base::contact_mask& key, double tau,
-                               const typename base::acceleration_type* start,
-                               detail::rk_step_output<typename base::ops_type>& out,
-                               work_counters& w) override {
-    return stages_.integrate(ops, p, x, idx, key, tau, start, out, w);
-  }
-
-  stages_type stages_;
-};
+using half_explicit_rk_moreau = rk_moreau_hybrid<Model, half_explicit_rk_stages<Tableau>, Backend>;
 
 }  // namespace nsts

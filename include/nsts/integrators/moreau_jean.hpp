@@ -13,7 +13,7 @@
 #include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
 #include <nsts/integrators/detail/active_lcp.hpp>
-#include <nsts/lcp/lcp_backend.hpp>
+#include <nsts/integrators/default_backend.hpp>
 #include <nsts/model/concepts.hpp>
 #include <nsts/model/inertia/mass_check.hpp>
 
@@ -160,6 +160,11 @@ class moreau_jean {
   const moreau_jean_parameters& parameters() const noexcept { return p_; }
   /// Impulses `P_{k+1}` of the last successful step (zero on inactive contacts).
   const contact_vector& impulse() const noexcept { return P_; }
+  /// Forgets what the stepper carries from one step to the next (the last impulses, which are
+  /// the next LCP's warm start), so that the next step is the one a new stepper would take,
+  /// bit for bit: for a new run from another state with the same stepper. The LTI path's
+  /// constants, functions of h alone, are kept.
+  void reset() { P_.setZero(model_.contacts()); }
 
   /// Advances `x` by one step of size `h` (x.t += h on success; x untouched on failure). With
   /// run-time sizes the new q and v are swapped in from the stepper's workspace: `x.q.data()`

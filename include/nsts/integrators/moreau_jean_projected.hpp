@@ -70,6 +70,11 @@ class moreau_jean_projected {
   const contact_vector& impulse() const noexcept { return base_.impulse(); }
   /// Projection multipliers τ of the last step.
   const contact_vector& projection_multiplier() const noexcept { return tau_; }
+  /// As moreau_jean::reset: the next step is the one a new stepper would take.
+  void reset() {
+    base_.reset();
+    tau_.setZero(base_.model().contacts());
+  }
 
   /// Advances `x` by one step (x untouched on failure). With run-time sizes, as for
   /// moreau_jean, the new q and v are swapped in from a workspace (`x.q.data()` changes).

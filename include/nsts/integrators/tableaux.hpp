@@ -13,11 +13,64 @@
 /// - `T::name`: the short name the command line uses ("radau5", "rk4", …);
 /// - `T::A[i][j]`, `T::b[i]`, `T::c[i]` (`static constexpr double` arrays), with
 ///   `c_i = Σ_j a_ij`.
+/// `nsts::is_tableau_v<T>` tests it; the RK–Moreau hybrids reject a type that misses a member
+/// with one static_assert naming it.
 /// tests/integrators/tableaux_test.cpp checks every order condition (rooted trees) up to `order`
 /// and that at least one of order `order + 1` fails.
 
+#include <type_traits>
+
 namespace nsts {
+
 namespace detail {
+
+#define NSTS_DETECT_TABLEAU(trait, member) \
+  template <class T, class = void>        \
+  struct trait : std::false_type {};      \
+  template <class T>                      \
+  struct trait<T, std::void_t<decltype(T::member)>> : std::true_type {};
+NSTS_DETECT_TABLEAU(has_tableau_stages, stages)
+NSTS_DETECT_TABLEAU(has_tableau_order, order)
+NSTS_DETECT_TABLEAU(has_tableau_is_explicit, is_explicit)
+NSTS_DETECT_TABLEAU(has_tableau_stiffly_accurate, stiffly_accurate)
+NSTS_DETECT_TABLEAU(has_tableau_a, A)
+NSTS_DETECT_TABLEAU(has_tableau_b, b)
+NSTS_DETECT_TABLEAU(has_tableau_c, c)
+#undef NSTS_DETECT_TABLEAU
+
+}  // namespace detail
+
+/// True when `T` has every member of the Tableau concept (tableaux.hpp).
+template <class T>
+inline constexpr bool is_tableau_v =
+    detail::has_tableau_stages<T>::value && detail::has_tableau_order<T>::value &&
+    detail::has_tableau_is_explicit<T>::value &&
+    detail::has_tableau_stiffly_accurate<T>::value &&
+    detail::has_tableau_a<T>::value && detail::has_tableau_b<T>::value &&
+    detail::has_tableau_c<T>::value;
+
+namespace detail {
+
+/// One static_assert per missing member of the Tableau concept, each naming it.
+template <class T>
+constexpr bool check_tableau() {
+  static_assert(has_tableau_stages<T>::value,
+                "Tableau concept: missing `static constexpr int stages`");
+  static_assert(has_tableau_order<T>::value,
+                "Tableau concept: missing `static constexpr int order`");
+  static_assert(has_tableau_is_explicit<T>::value,
+                "Tableau concept: missing `static constexpr bool is_explicit`");
+  static_assert(has_tableau_stiffly_accurate<T>::value,
+                "Tableau concept: missing `static constexpr bool stiffly_accurate`");
+  static_assert(has_tableau_a<T>::value,
+                "Tableau concept: missing `static constexpr double A[s][s]`");
+  static_assert(has_tableau_b<T>::value,
+                "Tableau concept: missing `static constexpr double b[s]`");
+  static_assert(has_tableau_c<T>::value,
+                "Tableau concept: missing `static constexpr double c[s]`");
+  return true;
+}
+
 inline constexpr double sqrt5 = 2.236067977499789696409173668731276235441;
 inline constexpr double sqrt6 = 2.449489742783178098197284074705891391966;
 }  // namespace detail

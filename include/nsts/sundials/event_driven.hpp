@@ -21,7 +21,7 @@
 #include <nsts/integrators/detail/active_lcp.hpp>
 #include <nsts/integrators/detail/rk_model_ops.hpp>
 #include <nsts/integrators/detail/rk_parameters.hpp>
-#include <nsts/lcp/lcp_backend.hpp>
+#include <nsts/integrators/default_backend.hpp>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -787,7 +787,8 @@ class event_driven {
 /// uniform output grid: `observer(x)` is called at t₀ and at t_k = t₀ + k·h_out (by
 /// multiplication; the last output is T exactly, as in integrate_const), each state from
 /// CVODE's dense output (the events in between are crossed, not observed). CVODE's steps are
-/// independent of h_out. The stepper's stop time is set to T.
+/// independent of h_out. The stepper's stop time is set to T. An observer returning false ends
+/// the run there (`stopped_by_observer`, status success; see integrate_const).
 ///
 /// Returns the status of the call that stopped the run (x then holds the last consistent state
 /// and `res.t` its time: for event_accumulation, the event that tripped the guard), `steps` =
@@ -803,7 +804,10 @@ integrate_result integrate_event_driven(Stepper& stepper, State& x, double T, do
   res.t = t0;
   stepper.set_stop_time(T);
   const long steps0 = stepper.steps();
-  observer(static_cast<const State&>(x));
+  if (!detail::observe(observer, static_cast<const State&>(x))) {
+    res.stopped_by_observer = true;
+    return res;
+  }
   for (long k = 0; k < n; ++k) {
     const double t_next = k + 1 == n ? T : t0 + static_cast<double>(k + 1) * h_out;
     const step_result r = stepper.advance_to(x, t_next);
@@ -814,7 +818,10 @@ integrate_result integrate_event_driven(Stepper& stepper, State& x, double T, do
       break;
     }
     res.t = x.t;
-    observer(static_cast<const State&>(x));
+    if (!detail::observe(observer, static_cast<const State&>(x))) {
+      res.stopped_by_observer = true;
+      break;
+    }
   }
   res.steps = stepper.steps() - steps0;
   return res;

@@ -214,6 +214,20 @@ class rk_event_stepper {
     return r;
   }
 
+  /// Forgets the contact set, multipliers, impulses, last window and cached accelerations the
+  /// stepper carries between steps (rk_moreau_hybrid::reset also the stage solver's cached
+  /// iteration matrix).
+  void reset() {
+    set_valid_ = false;
+    closed_.setConstant(ops_.contacts(), false);
+    multiplier_.setZero(ops_.contacts());
+    lambda_scale_.setZero(ops_.contacts());
+    impulse_.setZero(ops_.contacts());
+    last_window_ = rk_window{};
+    for (cache_entry& e : cache_) e.valid = false;
+    next_entry_ = 0;
+  }
+
   virtual ~rk_event_stepper() = default;
   rk_event_stepper(const rk_event_stepper&) = default;
   rk_event_stepper(rk_event_stepper&&) noexcept = default;

@@ -230,6 +230,9 @@ class rk_implicit_stages {
     return step_status::newton_not_converged;
   }
 
+  /// Drops the cached iteration matrix (the next step factorizes its own).
+  void reset() noexcept { jac_valid_ = false; }
+
  private:
   // A constant inertia and a force of the time alone: with no closed contact the iteration
   // matrix is block diagonal, δ_ij M, and the stages decouple into M K_i = f(t_i). One pass
@@ -434,6 +437,9 @@ class rk_explicit_stages {
   using state_type = typename ops_type::state_type;
   static constexpr int s = Tableau::stages;
   static constexpr bool needs_start_acceleration = true;
+
+  /// Nothing is cached between steps (the start acceleration is the caller's).
+  void reset() noexcept {}
 
   /// Run-time sizes: sizes the stage vectors (n) and the multipliers of each closed-set size
   /// k = 0 … m ahead.
