@@ -266,6 +266,37 @@ TEST(MechanicalSystem, EnergyOfLinearForce) {
   EXPECT_NEAR(sys.energy(q, v), 1.51 + 0.835 - 0.85, 1e-14);
 }
 
+// A user force has no potential, hence no energy(), unless with_potential adds one: then the
+// force is the user's (every member forwarded) and energy() is ½vᵀMv + V(q).
+struct quartic_spring {  // f = −k q³ (componentwise), V = k Σ q⁴/4
+  double k;
+  vector<2> operator()(double, const vector<2>& q, const vector<2>&) const {
+    return -k * q.cwiseProduct(q).cwiseProduct(q);
+  }
+};
+struct quartic_potential {
+  double k;
+  double operator()(const vector<2>& q) const { return 0.25 * k * q.array().pow(4).sum(); }
+};
+using quartic_f =
+    nsts::force_with_potential<nsts::user_force<2, quartic_spring>, quartic_potential>;
+static_assert(!has_energy<nsts::mechanical_system<const_i, nsts::user_force<2, quartic_spring>,
+                                                  lin_c>>::value);
+static_assert(has_energy<nsts::mechanical_system<const_i, quartic_f, lin_c>>::value);
+static_assert(nsts::is_force_v<quartic_f> && !quartic_f::is_linear);
+
+TEST(MechanicalSystem, EnergyOfAUserForceWithPotential) {
+  Eigen::Matrix2d M;
+  M << 2.0, 0.5, 0.5, 1.0;
+  const auto force = nsts::with_potential(nsts::make_user_force<2>(quartic_spring{3.0}),
+                                          quartic_potential{3.0});
+  const auto sys = nsts::make_system(const_i(M), force, wall(), law());
+  const vector<2> q(0.5, -2.0), v(1.0, 0.2);
+  // T = ½(2·1 + 2·0.5·0.2 + 0.04) = 1.12, V = 3·(0.0625 + 16)/4 = 12.046875.
+  EXPECT_NEAR(sys.energy(q, v), 1.12 + 12.046875, 1e-13);
+  EXPECT_EQ(sys.force()(0.0, q, v), quartic_spring{3.0}(0.0, q, v));  // the user's force
+}
+
 TEST(MechanicalSystem, EnergyOfBallUnderGravity) {
   // Diagonal mass m = (2, 3), gravity f = (0, −2m₁): E = ½Σ m_i v_i² − fᵀq.
   const auto sys =

@@ -87,7 +87,8 @@ class csv_writer {
 };
 
 /// Records the mechanical energy `½vᵀM(q)v + V(q)` of every observed state (the model's force
-/// must have a potential: no_force, constant_force, linear_force with a constant load).
+/// must have a potential: no_force, constant_force, linear_force with a constant load, or a
+/// force given one by with_potential).
 template <class Model>
 class energy_monitor {
   static constexpr bool has_potential =
@@ -95,7 +96,7 @@ class energy_monitor {
   static_assert(has_potential,
                 "energy_monitor: the model's force has no `potential(q)`, so its mechanical "
                 "energy is not defined (no_force, constant_force and linear_force with a "
-                "constant load have one)");
+                "constant load have one; nsts::with_potential adds one to a user force)");
 
  public:
   explicit energy_monitor(const Model& model) : model_(&model) {}

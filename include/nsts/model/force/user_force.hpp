@@ -110,4 +110,29 @@ user_force<N, Fn, Dq, Dv> make_user_force(Fn fn, Dq dq = {}, Dv dv = {}) {
   return user_force<N, Fn, Dq, Dv>(std::move(fn), std::move(dq), std::move(dv));
 }
 
+/// A force policy with a potential added: every member of `Force` (it derives from it), plus
+/// `potential(q)` from the callable `V` (`double (const vector<N>& q)`), so that a model with a
+/// user force has an energy (mechanical_system::energy, energy_monitor). V must be the potential
+/// of the force's conservative part (f = −∇V + the non-conservative rest); that is the user's
+/// statement, not checked here.
+template <class Force, class PotentialFn>
+class force_with_potential : public Force {
+ public:
+  force_with_potential(Force force, PotentialFn potential)
+      : Force(std::move(force)), potential_(std::move(potential)) {}
+  double potential(const typename Force::vector_type& q) const {
+    return static_cast<double>(potential_(q));
+  }
+
+ private:
+  PotentialFn potential_;
+};
+
+/// `with_potential(force, V)`: `force` (a user_force, or any force policy) with the potential
+/// `V(q)` (see force_with_potential).
+template <class Force, class PotentialFn>
+force_with_potential<Force, PotentialFn> with_potential(Force force, PotentialFn potential) {
+  return force_with_potential<Force, PotentialFn>(std::move(force), std::move(potential));
+}
+
 }  // namespace nsts
