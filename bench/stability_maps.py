@@ -248,6 +248,15 @@ def measure_factor(runner, y, extra, predicted, label, mismatches):
 
 # ---- θ-method --------------------------------------------------------------------------------
 
+def save_figure(fig, figures, name):
+    """Writes `fig` to figures/name (dpi 110, tight layout), closes it, returns the path."""
+    fig.tight_layout()
+    path = os.path.join(figures, name)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def factor_panel(ax, curves, yy, ys, measured, cmap, ylabel, title, legend_loc, cmap_top=0.85):
     """One panel of energy factors per step against h·ω: for each (label, key, growth) of
     `curves`, the predicted curve growth(y) over `yy` and the measured points measured[key] at
@@ -346,11 +355,7 @@ def theta_maps(runner, figures, mismatches, log):
                   "(energy growth over a run at c = ½, 0.8, 1.25, 2 × the boundary)")
     ax2.legend(fontsize=9, loc="upper left")
     ax2.grid(True, alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(figures, "stability_theta.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, figures, "stability_theta.png")
 
 
 # ---- RK–Moreau hybrids -----------------------------------------------------------------------
@@ -387,11 +392,7 @@ def explicit_maps(runner, figures, mismatches, log):
                  "energy factor per step",
                  "implicit RK–Moreau (A-stable): |R(ihω)| ≤ 1 for every hω\n"
                  "Lobatto IIIA: = 1 (the three curves coincide); Radau IIA: < 1", "lower left")
-    fig.tight_layout()
-    path = os.path.join(figures, "stability_explicit.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path, limits
+    return save_figure(fig, figures, "stability_explicit.png"), limits
 
 
 # ---- γ-prediction ----------------------------------------------------------------------------
@@ -470,11 +471,7 @@ def gamma_maps(runner, figures, mismatches, log):
                   "each step of the staircase: one more impact forecast on time")
     ax2.legend(fontsize=9)
     ax2.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(figures, "stability_gamma.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, figures, "stability_gamma.png")
 
 
 # ---- window constant C -----------------------------------------------------------------------
@@ -609,11 +606,7 @@ def window_maps(runner, figures, mismatches, log):
                   "round-off below C = h⁻⁵, Moreau–Jean's O(h) above")
     ax3.legend(fontsize=8, loc="center left")
     ax3.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(figures, "stability_window.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, figures, "stability_window.png")
 
 
 # ---- adaptive Moreau -------------------------------------------------------------------------
@@ -694,11 +687,7 @@ def adaptive_maps(runner, figures, mismatches, log):
                   "(the guard bounds each step's new penetration only)")
     ax2.legend(fontsize=8, loc="upper right")
     ax2.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(figures, "stability_adaptive.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, figures, "stability_adaptive.png")
 
 
 # ---- event-driven ----------------------------------------------------------------------------
@@ -781,11 +770,7 @@ def event_driven_maps(runner, figures, mismatches, log):
                   "≤ 10 atol after the closing, O(atol) over the run")
     ax2.legend(fontsize=8, loc="upper right")
     ax2.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(figures, "stability_event_driven.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, figures, "stability_event_driven.png")
 
 
 # ---- LCP backends ----------------------------------------------------------------------------
@@ -909,11 +894,7 @@ def lcp_maps(runner, figures, mismatches, log):
                   f"measured first failure N = {first_fail}")
     ax2.legend(fontsize=8, loc="lower right")
     ax2.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
-    path = os.path.join(figures, "stability_lcp.png")
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, figures, "stability_lcp.png")
 
 
 def main():
