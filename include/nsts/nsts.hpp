@@ -39,9 +39,13 @@
 #include <nsts/integrators/default_backend.hpp>
 #include <nsts/integrators/half_explicit_rk_moreau.hpp>
 #include <nsts/integrators/moreau_jean.hpp>
+#include <nsts/integrators/model_operations.hpp>
 #include <nsts/integrators/moreau_jean_projected.hpp>
+#include <nsts/integrators/nonsmooth_step.hpp>
 #include <nsts/integrators/rk_moreau.hpp>
+#include <nsts/integrators/rk_event_stepper.hpp>
 #include <nsts/integrators/rk_moreau_hybrid.hpp>
+#include <nsts/integrators/rk_moreau_parameters.hpp>
 #include <nsts/integrators/tableaux.hpp>
 
 #include <nsts/integrate/integrate_adaptive.hpp>

@@ -46,6 +46,9 @@ TEST(EventDrivenParameters, EachBadValueIsNamed) {
   expect_invalid(with([](auto& p) { p.accumulation_events = 0; }), "accumulation_events = 0");
   expect_invalid(with([](auto& p) { p.min_bounce_height = -2.0; }), "min_bounce_height = -2");
   expect_invalid(with([](auto& p) { p.closing_velocity = INFINITY; }), "closing_velocity");
+  expect_invalid(with([](auto& p) { p.projection_tolerance = 0.0; }), "projection_tolerance = 0");
+  expect_invalid(with([](auto& p) { p.projection_max_iterations = 0; }),
+                 "projection_max_iterations = 0");
   // Valid edge values.
   event_driven_parameters p;
   p.min_event_interval = 0.0;

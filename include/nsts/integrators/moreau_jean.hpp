@@ -14,6 +14,7 @@
 #include <nsts/core/status.hpp>
 #include <nsts/integrators/detail/active_lcp.hpp>
 #include <nsts/integrators/default_backend.hpp>
+#include <nsts/integrators/nonsmooth_step.hpp>
 #include <nsts/model/concepts.hpp>
 #include <nsts/model/inertia/mass_check.hpp>
 
@@ -33,26 +34,6 @@ template <int N>
 bool time_and_positions_finite(const state<N>& s) {
   const double d = (s.t - s.t) + (s.q.array() - s.q.array()).sum();
   return d == d;
-}
-
-/// Whether every coefficient of a dense or sparse matrix (or vector) is finite.
-template <class M>
-bool all_finite(const M& m) {
-  if constexpr (std::is_base_of_v<Eigen::SparseMatrixBase<M>, M>) {
-    return m.coeffs().allFinite();
-  } else {
-    return m.allFinite();
-  }
-}
-
-/// Whether the data of a step's LCP is finite: the free velocity, the LCP's vector
-/// (b = Gᵀv_free + ρU_k) and its matrix W. A step whose LCP was not solved reports non_finite
-/// when it is not — a run blowing up (θ = 0 on a stiff spring: the state grows until the LCP
-/// sees ±∞ or NaN) — and lcp_failed (a genuine failure of the backend) when it is. Called on
-/// the failing path only: a step whose LCP is solved pays nothing for it.
-template <class V, class B, class W>
-bool lcp_data_finite(const V& v_free, const B& b, const W& w) {
-  return all_finite(v_free) && all_finite(b) && all_finite(w);
 }
 
 /// dst = src; for run-time sizes a swap of the buffers instead (src then holds dst's old
@@ -106,7 +87,9 @@ struct moreau_jean_parameters {
 /// of `q_{k+θ}` (the derivatives of M and G are left out of J: a quasi-Newton iteration that
 /// converges linearly where they matter), one LCP per iteration on the contacts activated at
 /// the start of the step (as Siconos does); the iteration count is reported, the cap reached is
-/// reported as newton_not_converged.
+/// reported as newton_not_converged. It is nonsmooth_step (nonsmooth_step.hpp) on the
+/// γ-predicted active set with e = ρ∘U_k: the step the RK–Moreau hybrids' windows and
+/// event_driven's impacts take too.
 ///
 /// Failure (LCP not solved, Newton not converged, a non-finite result) leaves the state as it
 /// was and is reported in the step_result. An overflow is non_finite whichever way it shows:
@@ -122,7 +105,8 @@ struct moreau_jean_parameters {
 /// `reserve`) is sized at construction for all m contacts active at once — about 12·m² bytes,
 /// and 24·m² more for the default dynamic Lemke backend, next to W's 8·m² — so that, with an
 /// LTI model and a backend that allocates nothing beyond its reserve (lemke_lcp, scalar_lcp;
-/// tests/perf/allocation_test.cpp), no step after the first allocates.
+/// tests/perf/allocation_test.cpp), no step after the first allocates. The nonlinear path's
+/// Newton storage is nonsmooth_step's (sized at construction: O(n² + nm + m²)).
 ///
 /// @tparam Model a mechanical_system. @tparam Backend an LCP backend (lcp_backend.hpp); the
 ///   default follows from the model's contact count.
@@ -142,21 +126,22 @@ class moreau_jean {
   using contact_vector = vector<M>;
 
   explicit moreau_jean(Model model, moreau_jean_parameters p = {}, Backend backend = {})
-      : model_(std::move(model)), p_(p), backend_(std::move(backend)) {
-    detail::require_in_range("theta", p_.theta, 0.0, 1.0);
-    detail::require_in_range("gamma", p_.gamma, 0.0, 1.0);
-    detail::require_positive("newton_tolerance", p_.newton_tolerance);
-    detail::require(p_.newton_max_iterations >= 1, "newton_max_iterations",
-                    p_.newton_max_iterations, "must be >= 1");
-    P_.setZero(model_.contacts());
+      : core_(make_core(std::move(model), std::move(backend), validated(p))), p_(p) {
+    P_.setZero(this->model().contacts());
     // The dense path's LCP storage for every active set, now rather than at its first
     // occurrence in a run (see **Memory**); the sparse path solves in place.
-    if constexpr (!fixed_sizes && !sparse) {
-      detail::reserve_active_lcp(backend_, ws_.lcp, model_.contacts());
+    if constexpr (!fixed_sizes && !sparse && Model::is_lti) {
+      detail::reserve_active_lcp(this->backend(), ws_.lcp, this->model().contacts());
     }
   }
 
-  const Model& model() const noexcept { return model_; }
+  const Model& model() const noexcept {
+    if constexpr (Model::is_lti) {
+      return core_.model;
+    } else {
+      return core_.model();
+    }
+  }
   const moreau_jean_parameters& parameters() const noexcept { return p_; }
   /// Impulses `P_{k+1}` of the last successful step (zero on inactive contacts).
   const contact_vector& impulse() const noexcept { return P_; }
@@ -164,7 +149,7 @@ class moreau_jean {
   /// the next LCP's warm start), so that the next step is the one a new stepper would take,
   /// bit for bit: for a new run from another state with the same stepper. The LTI path's
   /// constants, functions of h alone, are kept.
-  void reset() { P_.setZero(model_.contacts()); }
+  void reset() { P_.setZero(model().contacts()); }
 
   /// Advances `x` by one step of size `h` (x.t += h on success; x untouched on failure). With
   /// run-time sizes the new q and v are swapped in from the stepper's workspace: `x.q.data()`
@@ -256,8 +241,8 @@ class moreau_jean {
   // check then: cached_h_ starts as NaN and is only ever set to a checked h.)
   void check_step_size(const state_type& x, double h) const {
     if (!(h == cached_h_)) detail::require_positive("h", h);
-    detail::require_size("q", x.q.size(), model_.dofs());
-    detail::require_size("v", x.v.size(), model_.dofs());
+    detail::require_size("q", x.q.size(), model().dofs());
+    detail::require_size("v", x.v.size(), model().dofs());
   }
   static void check_step_time(const state_type& x) {
     detail::require(std::isfinite(x.t), "t", x.t, "must be finite");
@@ -277,6 +262,7 @@ class moreau_jean {
   struct workspace {
     state_type next;
     contact_vector P, Uk, gbar, b;
+    Eigen::Array<bool, M, 1> active;  // the nonlinear path's active set
     vector_type v_free;
     vector_type load, dv_load;  // h·f(t + θh) and M̂⁻¹ of it (a time-dependent load only)
     // The active-set extraction, kept for run-time sizes only: with compile-time sizes it is a
@@ -347,7 +333,7 @@ class moreau_jean {
   // step whose LCP failed: an overflow there is non_finite, not lcp_failed.
   NSTS_COLD bool lti_lcp_data_finite(const state_type& x, double h) const {
     if constexpr (Model::is_lti) {
-      const auto& H = model_.constraints().jacobian();
+      const auto& H = model().constraints().jacobian();
       vector_type v_free;
       if constexpr (lti_has_C || lti_has_K) {
         v_free = B_ * x.v;
@@ -358,14 +344,14 @@ class moreau_jean {
       if constexpr (lti_constant_load) {
         v_free += a_;
       } else if constexpr (force_type::has_load) {
-        const vector_type load = h * model_.force().load(x.t + p_.theta * h);
+        const vector_type load = h * model().force().load(x.t + p_.theta * h);
         vector_type dv_load;
         mhat_solve_into(dv_load, load, x.q);
         v_free += dv_load;
       }
       const contact_vector Uk = H.transpose() * x.v;
       contact_vector b = H.transpose() * v_free;
-      b += model_.impact_law().restitution().cwiseProduct(Uk);
+      b += model().impact_law().restitution().cwiseProduct(Uk);
       return detail::lcp_data_finite(v_free, b, W_);
     } else {
       static_cast<void>(x);
@@ -404,7 +390,7 @@ class moreau_jean {
   template <class Dst, class B>
   void mhat_solve_into(Dst& dst, const Eigen::MatrixBase<B>& b, const vector_type& q) const {
     if constexpr (lti_mhat_is_m) {
-      dst.noalias() = model_.inertia().solve(q, b);
+      dst.noalias() = model().inertia().solve(q, b);
     } else {
       dst.noalias() = lu_.solve(b);
     }
@@ -417,7 +403,7 @@ class moreau_jean {
     if (!(h == cached_h_)) compute_lti(h, q);
   }
   NSTS_NOINLINE void compute_lti(double h, const vector_type& q) {
-    const auto& H = model_.constraints().jacobian();
+    const auto& H = model().constraints().jacobian();
     if constexpr (sparse) {
       // W = Hᵀ M⁻¹ H does not depend on h here (M̂ = M): assembled on the first step only.
       // M⁻¹H by scaling H's rows in place: O(nnz). (Eigen's diagonal × sparse product
@@ -425,7 +411,7 @@ class moreau_jean {
       if (!(cached_h_ == cached_h_)) {  // NaN: no step yet
         MinvH_ = H;
         MinvH_.makeCompressed();
-        const auto& masses = model_.inertia().masses();
+        const auto& masses = model().inertia().masses();
         for (Eigen::Index j = 0; j < MinvH_.outerSize(); ++j)
           for (typename minvh_type::InnerIterator e(MinvH_, j); e; ++e)
             e.valueRef() /= masses(e.row());
@@ -437,14 +423,14 @@ class moreau_jean {
         const double ht = h * p_.theta;
         matrix_nn& Mhat = scratch_;
         if constexpr (detail::has_masses<typename Model::inertia_type>::value) {
-          const auto& m = model_.inertia().masses();
+          const auto& m = model().inertia().masses();
           Mhat.setZero(m.size(), m.size());
           Mhat.diagonal() = m;
         } else {
-          Mhat = model_.inertia().mass(q);
+          Mhat = model().inertia().mass(q);
         }
-        if constexpr (lti_has_C) Mhat += ht * model_.force().damping();
-        if constexpr (lti_has_K) Mhat += ht * ht * model_.force().stiffness();
+        if constexpr (lti_has_C) Mhat += ht * model().force().damping();
+        if constexpr (lti_has_K) Mhat += ht * ht * model().force().stiffness();
         lu_.compute(Mhat);
       }
       // With M̂ = M, M̂⁻¹H and W do not depend on h: computed on the first step only (an
@@ -467,28 +453,28 @@ class moreau_jean {
     if constexpr (lti_has_C || lti_has_K) {
       matrix_nn& S = scratch_;  // M̂ is factorized (prepare_lti): its storage holds S = C + hθK
       if constexpr (lti_has_C) {
-        S = model_.force().damping();
-        if constexpr (lti_has_K) S += (h * p_.theta) * model_.force().stiffness();
+        S = model().force().damping();
+        if constexpr (lti_has_K) S += (h * p_.theta) * model().force().stiffness();
       } else {
-        S = (h * p_.theta) * model_.force().stiffness();
+        S = (h * p_.theta) * model().force().stiffness();
       }
       mhat_solve_into(B_, S, q);
       B_ *= -h;
       B_.diagonal().array() += 1.0;
       if constexpr (lti_has_K) {
-        mhat_solve_into(D_, model_.force().stiffness(), q);
+        mhat_solve_into(D_, model().force().stiffness(), q);
         D_ *= -h;
       }
     }
     if constexpr (lti_constant_load) {
-      mhat_solve_into(a_, model_.force().load(0.0), q);
+      mhat_solve_into(a_, model().force().load(0.0), q);
       a_ *= h;
     }
   }
 
   NSTS_INLINE void step_lti(const state_type& x, double h, workspace& w, step_result& r) {
-    const auto& H = model_.constraints().jacobian();
-    const auto& rho = model_.impact_law().restitution();
+    const auto& H = model().constraints().jacobian();
+    const auto& rho = model().impact_law().restitution();
     const double th = p_.theta;
     // Products into the workspace (noalias: no temporaries).
     vector_type& v_free = w.v_free;  // = B v + D q + a (prepare_free_map)
@@ -501,7 +487,7 @@ class moreau_jean {
     if constexpr (lti_constant_load) {
       v_free += a_;
     } else if constexpr (force_type::has_load) {
-      w.load = h * model_.force().load(x.t + th * h);
+      w.load = h * model().force().load(x.t + th * h);
       mhat_solve_into(w.dv_load, w.load, x.q);
       v_free += w.dv_load;
     }
@@ -512,7 +498,7 @@ class moreau_jean {
     contact_vector& P = w.P;
     state_type& next = w.next;
     Uk.noalias() = H.transpose() * x.v;
-    detail::gap_into(model_.constraints(), x.q, gbar);
+    detail::gap_into(model().constraints(), x.q, gbar);
     gbar += h_gamma_ * Uk;  // h·γ, of compute_lti
     b.noalias() = H.transpose() * v_free;
     b += rho.cwiseProduct(Uk);
@@ -539,125 +525,74 @@ class moreau_jean {
         P.setZero();
         return true;
       }
-      const lcp_report rep = backend_.solve_active(W, b, active, P);
+      const lcp_report rep = backend().solve_active(W, b, active, P);
       ++r.work.lcp_solves;
       r.work.lcp_iterations += rep.iterations;
       return rep.ok();
     } else if constexpr (fixed_sizes) {
-      return detail::solve_active_lcp<max_active>(backend_, W, b, active, P, r.work,
+      return detail::solve_active_lcp<max_active>(backend(), W, b, active, P, r.work,
                                                   r.active_contacts);
     } else {
-      return detail::solve_active_lcp<max_active>(backend_, W, b, active, P, r.work,
+      return detail::solve_active_lcp<max_active>(backend(), W, b, active, P, r.work,
                                                   r.active_contacts, w.lcp);
     }
   }
 
-  // ---- nonlinear path -----------------------------------------------------------------------
+  // ---- nonlinear path: the shared nonsmooth step on the γ-predicted active set ---------------
   void step_nonlinear(const state_type& x, double h, workspace& w, step_result& r) {
-    state_type& next = w.next;
-    contact_vector& P = w.P;
-    const auto& sys = model_;
-    const auto& rho = sys.impact_law().restitution();
-    const double th = p_.theta;
-    const double t_theta = x.t + th * h;
-    const contact_vector Uk = sys.constraints().jacobian(x.q).transpose() * x.v;
-    const contact_vector gbar = sys.constraints().gap(x.q) + (h * p_.gamma) * Uk;
-    const auto active = (gbar.array() <= 0.0).eval();
-
-    // J⁻¹: with a constant inertia and a force that does not depend on the state, J = M and
-    // the inertia's own solve serves (a division for diagonal_inertia, the Cholesky factor
-    // constant_inertia keeps), with no factorization per iteration; otherwise an LU of J. Then
-    // the free velocity v_k + hM⁻¹f(t_{k+θ}) is the same at every iterate: computed once, and
-    // without an active contact it is the step's exact solution (one iteration).
-    constexpr bool j_is_m = Model::inertia_type::is_constant &&
-                            !detail::force_depends_on_state<force_type>();
-    std::conditional_t<j_is_m, vector_type, char> v_free_m{};
-    vector_type v = x.v;
-    for (int it = 1; it <= p_.newton_max_iterations; ++it) {
-      ++r.work.newton_iterations;
-      const vector_type v_theta = (1.0 - th) * x.v + th * v;
-      const vector_type q_theta = x.q + (h * th) * v_theta;
-      std::conditional_t<j_is_m, char, Eigen::PartialPivLU<matrix_nn>> lu{};
-      const auto solve = [&](const auto& rhs) {
-        if constexpr (j_is_m) {
-          return sys.inertia().solve(q_theta, rhs).eval();
-        } else {
-          return lu.solve(rhs).eval();
-        }
-      };
-      vector_type v_free;
-      if constexpr (j_is_m) {
-        if (it == 1) {
-          v_free_m = x.v + h * solve(sys.force()(t_theta, q_theta, v_theta));
-          r.work.force_evaluations += 1;
-          if (!active.any()) {
-            P.setZero();
-            if (!v_free_m.allFinite()) {
-              r.status = step_status::non_finite;
-              return;
-            }
-            next.v = v_free_m;
-            next.q = x.q + h * ((1.0 - th) * x.v + th * next.v);
-            return;
-          }
-        }
-        v_free = v_free_m;
-      } else {
-        const matrix_nn Mq = sys.inertia().mass(q_theta);
-        // M(q) must be positive definite (the LU of J below would accept an indefinite one
-        // and accelerate the body the wrong way): checked once per step, at the first iterate
-        // of q_{k+θ}, by one Cholesky factorization; a constant inertia checked its M when
-        // built.
-        if constexpr (!Model::inertia_type::is_constant) {
-          if (it == 1) detail::require_positive_definite_mass_matrix(Mq, q_theta);
-        }
-        const vector_type F = sys.force()(t_theta, q_theta, v_theta);
-        matrix_nn J = Mq;
-        if constexpr (detail::force_depends_on_state<force_type>()) {
-          J -= (h * th) * sys.force().jacobian_v(t_theta, q_theta, v_theta) +
-               (h * h * th * th) * sys.force().jacobian_q(t_theta, q_theta, v_theta);
-        }
-        r.work.force_evaluations += 1;
-        if constexpr (detail::has_jacobian_evaluations<force_type>::value) {
-          r.work.force_evaluations += sys.force().jacobian_evaluations(x.q.size());
-        }
-        lu.compute(J);
-        v_free = v - solve(vector_type(Mq * (v - x.v) - h * F));
-      }
-      vector_type v_next = v_free;
-      if (active.any()) {
-        const auto G = sys.constraints().jacobian(q_theta);
-        const auto JinvG = solve(G);
-        const auto W = (G.transpose() * JinvG).eval();
-        const contact_vector b = G.transpose() * v_free + rho.cwiseProduct(Uk);
-        if (!solve_lcp(W, b, active, P, w, r)) {
-          r.status = detail::lcp_data_finite(v_free, b, W) ? step_status::lcp_failed
-                                                         : step_status::non_finite;
-          return;
-        }
-        v_next += JinvG * P;
-      } else {
-        P.setZero();
-      }
-      const double dv = (v_next - v).template lpNorm<Eigen::Infinity>();
-      v = v_next;
-      if (!std::isfinite(dv)) {
-        // The iterate overflowed (v, the previous iterate, was finite): not a slow Newton.
-        r.status = step_status::non_finite;
-        return;
-      }
-      if (dv <= p_.newton_tolerance * (1.0 + v.template lpNorm<Eigen::Infinity>())) {
-        next.v = v;
-        next.q = x.q + h * ((1.0 - th) * x.v + th * v);
-        return;
-      }
+    const auto& cons = model().constraints();
+    const auto& rho = model().impact_law().restitution();
+    if constexpr (fixed_sizes) {
+      // Fresh locals, not the workspace: g(q_k) and G(q_k) then share their common
+      // subexpressions (the sines and cosines of a rigid body's angle), which they cannot
+      // once a store to the workspace might have changed x.q in between.
+      const contact_vector Uk = cons.jacobian(x.q).transpose() * x.v;
+      const contact_vector gbar = cons.gap(x.q) + (h * p_.gamma) * Uk;
+      w.active = (gbar.array() <= 0.0);
+      w.b = rho.cwiseProduct(Uk);  // e = ρ∘U_k
+    } else {
+      w.Uk.noalias() = cons.jacobian(x.q).transpose() * x.v;
+      detail::gap_into(cons, x.q, w.gbar);
+      w.gbar += (h * p_.gamma) * w.Uk;
+      w.active = (w.gbar.array() <= 0.0);
+      w.b = rho.cwiseProduct(w.Uk);
     }
-    r.status = step_status::newton_not_converged;
+    core_.step(x, h, w.active, w.b, w.next, w.P, r);
   }
 
-  Model model_;
+  // The LTI path's model and backend, or the nonsmooth step holding them (nonlinear path).
+  struct lti_parts {
+    Model model;
+    Backend backend;
+  };
+  using core_type = std::conditional_t<Model::is_lti, lti_parts, nonsmooth_step<Model, Backend>>;
+  static const moreau_jean_parameters& validated(const moreau_jean_parameters& p) {
+    detail::require_in_range("theta", p.theta, 0.0, 1.0);
+    detail::require_in_range("gamma", p.gamma, 0.0, 1.0);
+    detail::require_positive("newton_tolerance", p.newton_tolerance);
+    detail::require(p.newton_max_iterations >= 1, "newton_max_iterations",
+                    p.newton_max_iterations, "must be >= 1");
+    return p;
+  }
+  static core_type make_core(Model model, Backend backend, const moreau_jean_parameters& p) {
+    if constexpr (Model::is_lti) {
+      return lti_parts{std::move(model), std::move(backend)};
+    } else {
+      return core_type(std::move(model), std::move(backend),
+                       nonsmooth_step_parameters{p.theta, p.newton_tolerance,
+                                                 p.newton_max_iterations});
+    }
+  }
+  const Backend& backend() const noexcept {
+    if constexpr (Model::is_lti) {
+      return core_.backend;
+    } else {
+      return core_.backend();
+    }
+  }
+
+  core_type core_;
   moreau_jean_parameters p_;
-  Backend backend_;
   contact_vector P_;
   // LTI cache (constants of the run for a constant h).
   double cached_h_ = std::numeric_limits<double>::quiet_NaN();

@@ -7,8 +7,8 @@
 
 #include <type_traits>
 #include <utility>
-#include <nsts/integrators/detail/rk_event_core.hpp>
-#include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/integrators/rk_event_stepper.hpp>
+#include <nsts/integrators/rk_moreau_parameters.hpp>
 #include <nsts/integrators/detail/rk_stages.hpp>
 #include <nsts/integrators/tableaux.hpp>
 #include <nsts/integrators/default_backend.hpp>
@@ -71,12 +71,12 @@ struct half_explicit_rk_stages {
 
 /// The RK–Moreau hybrid over a stage kind (`implicit_rk_stages<Tableau>` or
 /// `half_explicit_rk_stages<Tableau>`): the event handling of Algorithm 1 (critical windows,
-/// closing rule, detachment; detail::rk_event_stepper, instantiated once per model and backend)
+/// closing rule, detachment; rk_event_stepper, instantiated once per model and backend)
 /// with the stage kind's RK step on the smooth phases. Use it through its aliases rk_moreau
 /// and half_explicit_rk_moreau.
 template <class Model, class Stages, class Backend = default_lcp_backend_t<Model>>
-class rk_moreau_hybrid final : public detail::rk_event_stepper<Model, Backend> {
-  using base = detail::rk_event_stepper<Model, Backend>;
+class rk_moreau_hybrid final : public rk_event_stepper<Model, Backend> {
+  using base = rk_event_stepper<Model, Backend>;
   using stages_type = typename Stages::template solver<Model, Backend>;
 
  public:

@@ -19,8 +19,7 @@
 #include <nsts/core/status.hpp>
 #include <nsts/integrate/integrate_const.hpp>
 #include <nsts/integrators/detail/active_lcp.hpp>
-#include <nsts/integrators/detail/rk_model_ops.hpp>
-#include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/integrators/nonsmooth_step.hpp>
 #include <nsts/integrators/default_backend.hpp>
 #include <stdexcept>
 #include <string>
@@ -94,6 +93,11 @@ struct event_driven_parameters {
   /// accumulation (a duration below min_event_interval·r/(1 − r), see above). If the LCP keeps
   /// no contact the run ends with event_accumulation as without the heuristic.
   bool rest_heuristic = false;
+  /// > 0: the projection onto the closed contacts' manifold (nonlinear constraints) stops when
+  /// ‖g_I‖∞ ≤ projection_tolerance·max(1, ‖q‖∞); linear constraints are projected exactly.
+  double projection_tolerance = 1e-14;
+  /// ≥ 1: iteration cap of that projection (reaching it is reported as projection_failed).
+  int projection_max_iterations = 20;
 };
 
 /// Event-driven integration of a mechanical_system with few contacts (dense algebra): the
@@ -106,7 +110,7 @@ struct event_driven_parameters {
 ///     q̇ = v,   M(q) v̇ = force(t, q, v) + G_I λ_I,   G_Iᵀ v̇ + (d/dt G_I)ᵀ v = 0
 ///
 /// (I empty: the free ODE; λ_I from a Cholesky solve with W_II = G_IᵀM⁻¹G_I, which needs G_I of
-/// full column rank — rk_model_ops::acceleration).
+/// full column rank — model_operations::acceleration).
 ///
 /// Events: CVODE's root finding (CVodeRootInit, direction −1) on one function per contact, the
 /// gap g^α(q) of an open contact and the multiplier λ^α of a closed one. At an event
@@ -118,7 +122,7 @@ struct event_driven_parameters {
 ///         v⁺ = v⁻ + M⁻¹ G_S P      (nsts's LCP backend; U⁺ = −ρU⁻ where P > 0)
 ///     then the closing / detachment rule of event_driven_parameters (acceleration-level LCP on
 ///     closed ∪ event contacts with U⁺ ≤ ε_U), projection of (q, v) onto g_I = 0, U_I = 0 for
-///     the new closed set (rk_model_ops::project), and CVodeReInit at (t*, q, v⁺). After an
+///     the new closed set (model_operations::project), and CVodeReInit at (t*, q, v⁺). After an
 ///     impact the first CVODE step is capped at a quarter of the shortest bounce's ballistic
 ///     flight U⁺/(2|a_h|), a_h the held acceleration of event_driven_parameters::
 ///     min_bounce_height, so that the next landing cannot hide inside one step.
@@ -170,7 +174,8 @@ struct event_driven_parameters {
 ///   the default follows from the model's contact count.
 template <class Model, class Backend = default_lcp_backend_t<Model>>
 class event_driven {
-  using ops_type = detail::rk_model_ops<Model, Backend>;
+  using core_type = nonsmooth_step<Model, Backend>;
+  using ops_type = model_operations<Model>;
 
  public:
   using model_type = Model;
@@ -185,7 +190,7 @@ class event_driven {
   /// Validates `p` (nsts::invalid_argument naming the parameter and its value) and creates the
   /// CVODE solver (std::runtime_error if SUNDIALS cannot allocate it).
   explicit event_driven(Model model, const event_driven_parameters& p = {}, Backend backend = {})
-      : ops_(std::move(model), backend), backend_(std::move(backend)), p_(p) {
+      : core_(std::move(model), std::move(backend)), p_(p) {
     detail::require_positive("rtol", p_.rtol);
     detail::require_positive("atol", p_.atol);
     detail::require(p_.max_step > 0.0, "max_step", p_.max_step, "must be > 0 (+inf for none)");
@@ -201,7 +206,10 @@ class event_driven {
                     "min_bounce_height", p_.min_bounce_height, "must be finite and >= 0");
     detail::require(p_.closing_velocity >= 0.0 && std::isfinite(p_.closing_velocity),
                     "closing_velocity", p_.closing_velocity, "must be finite and >= 0");
-    const Eigen::Index m = ops_.contacts();
+    detail::require_positive("projection_tolerance", p_.projection_tolerance);
+    detail::require(p_.projection_max_iterations >= 1, "projection_max_iterations",
+                    p_.projection_max_iterations, "must be >= 1");
+    const Eigen::Index m = ops().contacts();
     closed_.setConstant(m, false);
     lambda_.setZero(m);
     create_solver();
@@ -213,7 +221,7 @@ class event_driven {
   event_driven& operator=(event_driven&&) = delete;
   ~event_driven() { free_solver(); }
 
-  const Model& model() const noexcept { return ops_.model(); }
+  const Model& model() const noexcept { return ops().model(); }
   const event_driven_parameters& parameters() const noexcept { return p_; }
 
   /// Forbids CVODE to step past `T` from now on (CVodeSetStopTime; re-applied after every
@@ -279,18 +287,18 @@ class event_driven {
   const std::string& last_message() const noexcept { return message_; }
 
  private:
-  using vec = typename ops_type::vec;
-  using cvec = typename ops_type::cvec;
+  using vec = typename ops_type::vector_type;
+  using cvec = typename ops_type::contact_vector;
   using index_list = typename ops_type::index_list;
-  using lsub = typename ops_type::lsub;
+  using lsub = typename ops_type::closed_vector;
   using matrix_nm = typename ops_type::matrix_nm;
-  static constexpr int max_active = ops_type::max_active;
+  static constexpr int max_active = core_type::max_active;
   static constexpr double eps = std::numeric_limits<double>::epsilon();
 
   // ---- SUNDIALS objects --------------------------------------------------------------------
 
   void create_solver() {
-    const Eigen::Index n = ops_.dofs();
+    const Eigen::Index n = ops().dofs();
     const auto ny = static_cast<sunindextype>(2 * n);
     if (SUNContext_Create(nullptr, &ctx_) != 0) fail_alloc("SUNContext_Create");
     y_ = N_VNew_Serial(ny, ctx_);
@@ -310,7 +318,7 @@ class event_driven {
     if (CVodeSetLinearSolver(mem_, LS_, A_) != 0) fail_alloc("CVodeSetLinearSolver");
     CVodeSetMaxNumSteps(mem_, p_.max_steps);
     if (std::isfinite(p_.max_step)) CVodeSetMaxStep(mem_, p_.max_step);
-    const int m = static_cast<int>(ops_.contacts());
+    const int m = static_cast<int>(ops().contacts());
     if (m > 0) {
       CVodeRootInit(mem_, m, &event_driven::root_callback);
       CVodeSetNoInactiveRootWarn(mem_);
@@ -343,14 +351,14 @@ class event_driven {
 
   static int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
     auto* self = static_cast<event_driven*>(data);
-    const Eigen::Index n = self->ops_.dofs();
+    const Eigen::Index n = self->ops().dofs();
     const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y), 2 * n);
     Eigen::Map<Eigen::VectorXd> D(N_VGetArrayPointer(ydot), 2 * n);
     const vec q = Y.head(n);
     const vec v = Y.tail(n);
     vec a(n);
     lsub lambda;
-    if (!self->ops_.acceleration(t, q, v, self->closed_idx_, a, lambda, self->own_)) {
+    if (!self->ops().acceleration(t, q, v, self->closed_idx_, a, lambda, self->own_)) {
       self->rhs_failure_ = step_status::non_finite;
       return -1;
     }
@@ -361,16 +369,16 @@ class event_driven {
 
   static int root_callback(sunrealtype t, N_Vector y, sunrealtype* gout, void* data) {
     auto* self = static_cast<event_driven*>(data);
-    const Eigen::Index n = self->ops_.dofs();
+    const Eigen::Index n = self->ops().dofs();
     const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y), 2 * n);
     const vec q = Y.head(n);
-    const cvec g = self->ops_.gap(q);
+    const cvec g = self->ops().gap(q);
     for (Eigen::Index k = 0; k < g.size(); ++k) gout[k] = g(k);
     if (self->closed_idx_.size() > 0) {
       const vec v = Y.tail(n);
       vec a(n);
       lsub lambda;
-      if (!self->ops_.acceleration(t, q, v, self->closed_idx_, a, lambda, self->own_)) {
+      if (!self->ops().acceleration(t, q, v, self->closed_idx_, a, lambda, self->own_)) {
         self->rhs_failure_ = step_status::non_finite;
         return -1;
       }
@@ -429,7 +437,7 @@ class event_driven {
 
   step_status run_to(state_type& x, double t_out) {
     if (!in_sync(x)) {
-      const Eigen::Index n = ops_.dofs();
+      const Eigen::Index n = ops().dofs();
       detail::require_size("x.q", static_cast<long>(x.q.size()), static_cast<long>(n));
       detail::require_size("x.v", static_cast<long>(x.v.size()), static_cast<long>(n));
       detail::require_finite("x.q", x.q);
@@ -440,10 +448,10 @@ class event_driven {
       pending_root_ = false;
       impact_times_.clear();
       last_event_t_ = -std::numeric_limits<double>::infinity();
-      closed_.setConstant(ops_.contacts(), false);
+      closed_.setConstant(ops().contacts(), false);
       closed_idx_ = ops_type::indices(closed_);
       state_type s = x;
-      const cvec g = ops_.gap(s.q);
+      const cvec g = ops().gap(s.q);
       const double floor_g = roundoff_floor(std::max(1.0, s.q.template lpNorm<Eigen::Infinity>()));
       contact_mask touching = (g.array() <= floor_g);
       const step_status st = resolve(s, touching, false);
@@ -503,15 +511,15 @@ class event_driven {
       CVodeGetCurrentTime(mem_, &tn);
       cvode_t_ = tn;
       if (flag != CV_ROOT_RETURN) continue;  // a step (or the stop time) reached: go on
-      const Eigen::Index n = ops_.dofs();
+      const Eigen::Index n = ops().dofs();
       const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y_), 2 * n);
       state_type s;
       s.t = tret;
       s.q = Y.head(n);
       s.v = Y.tail(n);
-      contact_mask touching(ops_.contacts());
+      contact_mask touching(ops().contacts());
       {
-        std::vector<int> info(static_cast<std::size_t>(ops_.contacts()), 0);
+        std::vector<int> info(static_cast<std::size_t>(ops().contacts()), 0);
         CVodeGetRootInfo(mem_, info.data());
         for (Eigen::Index k = 0; k < touching.size(); ++k) {
           touching(k) = info[static_cast<std::size_t>(k)] != 0;
@@ -540,7 +548,7 @@ class event_driven {
       last_flag_ = flag;
       return step_status::ode_solver_failed;
     }
-    const Eigen::Index n = ops_.dofs();
+    const Eigen::Index n = ops().dofs();
     const Eigen::Map<const Eigen::VectorXd> Y(N_VGetArrayPointer(y_), 2 * n);
     cur_.t = t;
     cur_.q = Y.head(n);
@@ -553,14 +561,14 @@ class event_driven {
   // a reset): impact LCP, closing/detachment, the guards, projection. On success cur_ = the
   // resolved state and CVODE is re-initialized at it before the next integration.
   step_status resolve(state_type& s, const contact_mask& touching, bool counts_as_event) {
-    const Eigen::Index m = ops_.contacts();
+    const Eigen::Index m = ops().contacts();
     cur_ = s;  // the pre-event state is the consistent one if anything below fails
     needs_reinit_ = true;
     initialized_ = true;
     if (m == 0) return step_status::success;
     if (counts_as_event) ++events_;
     const auto& rho = model().impact_law().restitution();
-    const matrix_nm G = ops_.jacobian(s.q);
+    const matrix_nm G = ops().jacobian(s.q);
     const auto MiG = model().inertia().solve(s.q, G).eval();
     const auto W = (G.transpose() * MiG).eval();
     const cvec U = G.transpose() * s.v;
@@ -577,21 +585,23 @@ class event_driven {
     cvec P = cvec::Zero(m);
     bool bounced = false;
     if (approaching) {
-      cvec b(m);
-      for (Eigen::Index k = 0; k < m; ++k) b(k) = U(k) + rho(k) * std::min(U(k), 0.0);
-      int count = 0;
-      if (!detail::solve_active_lcp<max_active>(backend_, W, b, impact_set, P, own_, count)) {
-        return step_status::lcp_failed;
-      }
+      // The impact law alone: the nonsmooth step with h = 0, e = ρ∘min(U⁻, 0).
+      cvec e(m);
+      for (Eigen::Index k = 0; k < m; ++k) e(k) = rho(k) * std::min(U(k), 0.0);
+      state_type after = s;
+      step_result r;
+      core_.step(s, 0.0, impact_set, e, after, P, r);
+      own_ += r.work;
+      if (!r.ok()) return r.status;
       if (P.maxCoeff() > 0.0) {
-        s.v += MiG * P;
+        s.v = after.v;
         impact_times_.push_back(s.t);
         bounced = true;
       }
     }
     const cvec Up = G.transpose() * s.v;
-    const vec F = ops_.force(s.t, s.q, s.v, own_);
-    const cvec a = G.transpose() * model().inertia().solve(s.q, F) + ops_.curvature(s.q, s.v);
+    const vec F = ops().force(s.t, s.q, s.v, own_);
+    const cvec a = G.transpose() * model().inertia().solve(s.q, F) + ops().curvature(s.q, s.v);
     contact_mask candidate = closed_;
     for (Eigen::Index k = 0; k < m; ++k) {
       if (impact_set(k) && Up(k) <= eps_u(k)) candidate(k) = true;
@@ -649,21 +659,14 @@ class event_driven {
   template <class MatW, class MaskC>
   step_status close_contacts(const MaskC& candidate, const MatW& W, const cvec& a,
                              contact_mask& closed, cvec& z) {
-    const Eigen::Index m = ops_.contacts();
+    const Eigen::Index m = ops().contacts();
     closed.setConstant(m, false);
     z.setZero(m);
     const contact_mask cand = candidate;
     if (!cand.any()) return step_status::success;
-    int count = 0;
-    if (!detail::solve_active_lcp<max_active>(backend_, W, a, cand, z, own_, count)) {
-      return step_status::lcp_failed;
-    }
-    for (Eigen::Index k = 0; k < m; ++k) {
-      if (!cand(k)) continue;
-      double row = std::abs(a(k));
-      for (Eigen::Index j = 0; j < m; ++j) row += std::abs(W(k, j) * z(j));
-      if (z(k) > roundoff_floor(row) / W(k, k)) closed(k) = true;
-    }
+    cvec scale(m);
+    if (!core_.closing_lcp(W, a, cand, z, scale, own_)) return step_status::lcp_failed;
+    core_.keep_closing(cand, z, scale, W, closed);
     return step_status::success;
   }
 
@@ -673,7 +676,8 @@ class event_driven {
   step_status commit(state_type& s, const contact_mask& closed, bool bounced, const cvec& Up,
                      const cvec& a) {
     const index_list idx = ops_type::indices(closed);
-    const step_status st = ops_.project(s.q, s.v, idx, projection_parameters());
+    const step_status st =
+        ops().project(s.q, s.v, idx, p_.projection_tolerance, p_.projection_max_iterations);
     if (st != step_status::success) return st;
     closed_ = closed;
     closed_idx_ = idx;
@@ -697,17 +701,17 @@ class event_driven {
   }
 
   void compute_multiplier(work_counters& work) const {
-    lambda_.setZero(ops_.contacts());
+    lambda_.setZero(ops().contacts());
     if (closed_idx_.size() == 0) return;
-    vec a(ops_.dofs());
+    vec a(ops().dofs());
     lsub l;
-    if (!ops_.acceleration(cur_.t, cur_.q, cur_.v, closed_idx_, a, l, work)) return;
+    if (!ops().acceleration(cur_.t, cur_.q, cur_.v, closed_idx_, a, l, work)) return;
     for (Eigen::Index k = 0; k < closed_idx_.size(); ++k) lambda_(closed_idx_(k)) = l(k);
   }
 
   void reinit() {
     snapshot();
-    const Eigen::Index n = ops_.dofs();
+    const Eigen::Index n = ops().dofs();
     Eigen::Map<Eigen::VectorXd> Y(N_VGetArrayPointer(y_), 2 * n);
     Y.head(n) = cur_.q;
     Y.tail(n) = cur_.v;
@@ -715,8 +719,8 @@ class event_driven {
     cvode_t_ = cur_.t;
     CVodeSetInitStep(mem_, first_step_);
     if (has_stop_time_ && stop_time_ > cur_.t) CVodeSetStopTime(mem_, stop_time_);
-    if (ops_.contacts() > 0) {
-      std::vector<int> dir(static_cast<std::size_t>(ops_.contacts()), -1);
+    if (ops().contacts() > 0) {
+      std::vector<int> dir(static_cast<std::size_t>(ops().contacts()), -1);
       CVodeSetRootDirection(mem_, dir.data());
     }
     needs_reinit_ = false;
@@ -742,13 +746,9 @@ class event_driven {
     }
   }
 
-  static const rk_moreau_parameters& projection_parameters() {
-    static const rk_moreau_parameters p{};
-    return p;
-  }
+  const ops_type& ops() const noexcept { return core_.ops(); }
 
-  ops_type ops_;
-  Backend backend_;  // the LCPs solved here (ops_ keeps its own copy for its closing rule)
+  core_type core_;  // the impacts and the closing LCPs; its ops() the model's operations
   event_driven_parameters p_;
   SUNContext ctx_ = nullptr;
   void* mem_ = nullptr;

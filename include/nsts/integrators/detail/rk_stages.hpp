@@ -13,8 +13,8 @@
 #include <utility>
 #include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
-#include <nsts/integrators/detail/rk_model_ops.hpp>
-#include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/integrators/model_operations.hpp>
+#include <nsts/integrators/rk_moreau_parameters.hpp>
 
 namespace nsts::detail {
 
@@ -98,15 +98,15 @@ void lu_solve_in_place(const MatLU& lu, const Pivots& pivots, Vec& x) {
 /// An acceleration and the multipliers of the closed contacts at one state.
 template <class Ops>
 struct rk_acceleration {
-  typename Ops::vec a;
-  typename Ops::lsub lambda;
+  typename Ops::vector_type a;
+  typename Ops::closed_vector lambda;
 };
 
 /// The end of one RK step; `has_end_acceleration` when the method gave the acceleration and the
 /// multipliers at the end state for free (stiffly accurate tableaux: the last stage).
 template <class Ops>
 struct rk_step_output {
-  typename Ops::vec q, v;
+  typename Ops::vector_type q, v;
   bool has_end_acceleration = false;
   rk_acceleration<Ops> end;
 };
@@ -123,14 +123,14 @@ struct rk_step_output {
 template <class Model, class Backend, class Tableau>
 class rk_implicit_stages {
  public:
-  using ops_type = rk_model_ops<Model, Backend>;
-  using vec = typename ops_type::vec;
-  using lsub = typename ops_type::lsub;
-  using mask = typename ops_type::mask;
+  using ops_type = model_operations<Model>;
+  using vec = typename ops_type::vector_type;
+  using lsub = typename ops_type::closed_vector;
+  using mask = typename ops_type::contact_mask;
   using index_list = typename ops_type::index_list;
   using matrix_nn = typename ops_type::matrix_nn;
-  using gsub = typename ops_type::gsub;
-  using cvec = typename ops_type::cvec;
+  using gsub = typename ops_type::closed_jacobian_matrix;
+  using cvec = typename ops_type::contact_vector;
   using state_type = typename ops_type::state_type;
   static constexpr int s = Tableau::stages;
   static constexpr int N = ops_type::N;
@@ -429,10 +429,10 @@ class rk_explicit_stages {
                 "half_explicit_rk_moreau needs an explicit tableau (A strictly lower triangular)");
 
  public:
-  using ops_type = rk_model_ops<Model, Backend>;
-  using vec = typename ops_type::vec;
-  using lsub = typename ops_type::lsub;
-  using mask = typename ops_type::mask;
+  using ops_type = model_operations<Model>;
+  using vec = typename ops_type::vector_type;
+  using lsub = typename ops_type::closed_vector;
+  using mask = typename ops_type::contact_mask;
   using index_list = typename ops_type::index_list;
   using state_type = typename ops_type::state_type;
   static constexpr int s = Tableau::stages;

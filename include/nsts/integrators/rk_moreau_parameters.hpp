@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// Parameters of the RK–Moreau hybrids (rk_moreau, half_explicit_rk_moreau), validated at
-/// construction. Included by rk_moreau.hpp and half_explicit_rk_moreau.hpp.
+/// construction, and the critical window they report (rk_window).
 
+#include <limits>
 #include <nsts/core/errors.hpp>
 
 namespace nsts {
@@ -93,6 +94,12 @@ struct rk_moreau_parameters {
   /// set untouched (a smaller h, or a larger bound, is the user's choice then). At about
   /// 0.4 µs per evaluation on the small scenes, the default bounds a step to under a second.
   long max_force_evaluations_per_step = 1000000;
+};
+
+/// A critical window `[start, end]` crossed by a Moreau step (NaN before the first one).
+struct rk_window {
+  double start = std::numeric_limits<double>::quiet_NaN();
+  double end = std::numeric_limits<double>::quiet_NaN();
 };
 
 namespace detail {

@@ -11,18 +11,14 @@
 #include <nsts/core/errors.hpp>
 #include <nsts/core/state.hpp>
 #include <nsts/core/status.hpp>
-#include <nsts/integrators/detail/rk_model_ops.hpp>
-#include <nsts/integrators/detail/rk_parameters.hpp>
+#include <nsts/integrators/model_operations.hpp>
+#include <nsts/integrators/rk_moreau_parameters.hpp>
+#include <nsts/integrators/nonsmooth_step.hpp>
 #include <nsts/integrators/detail/rk_stages.hpp>
+#include <nsts/integrators/detail/work_storage.hpp>
 #include <utility>
 
 namespace nsts {
-
-/// A critical window `[start, end]` crossed by a Moreau step (NaN before the first one).
-struct rk_window {
-  double start = std::numeric_limits<double>::quiet_NaN();
-  double end = std::numeric_limits<double>::quiet_NaN();
-};
 
 namespace detail {
 
@@ -51,9 +47,16 @@ inline double hermite_root(double p0, double d0, double p1, double d1, double T)
   return T * p0 / (p0 - p1);
 }
 
-/// The event-capturing stepper (see rk_moreau for the scheme and its documentation). The RK
-/// step itself is the derived class's `integrate_stages` (one virtual call per RK step), so this
-/// class is instantiated once per model, not once per model and tableau.
+}  // namespace detail
+
+/// The event-capturing part of Algorithm 1, the public base of rk_moreau_hybrid (rk_moreau,
+/// half_explicit_rk_moreau: the scheme, parameters and failures are documented there). A step:
+/// the closing rule on the start state; RK steps on the closed set, each checked for events
+/// (an open contact's gap, a closed one's multiplier crossing its level); an event located by
+/// secant re-integrations to within a window and crossed by one nonsmooth_step; the closing
+/// rule again after each window. The RK step itself is the derived class's
+/// `integrate_stages` (one virtual call per RK step), so this class is instantiated once per
+/// model and backend, not once per tableau.
 template <class Model, class Backend>
 class rk_event_stepper {
  public:
@@ -69,12 +72,11 @@ class rk_event_stepper {
 
   rk_event_stepper(Model model, const rk_moreau_parameters& p, Backend backend, int order,
                    bool needs_start_acceleration)
-      : ops_(std::move(model), std::move(backend)),
+      : core_(std::move(model), std::move(backend), window_step(p)),
         p_(p),
         order_(order),
         needs_start_acceleration_(needs_start_acceleration) {
-    validate(p_);
-    const Eigen::Index m = ops_.contacts();
+    const Eigen::Index m = ops().contacts();
     closed_.setConstant(m, false);
     multiplier_.setZero(m);
     lambda_scale_.setZero(m);
@@ -82,7 +84,7 @@ class rk_event_stepper {
     if constexpr (!ops_type::fixed_sizes) reserve();
   }
 
-  const Model& model() const noexcept { return ops_.model(); }
+  const Model& model() const noexcept { return ops().model(); }
   const rk_moreau_parameters& parameters() const noexcept { return p_; }
   /// Closed contacts at the end of the last successful step.
   const contact_mask& closed_contacts() const noexcept { return closed_; }
@@ -124,10 +126,10 @@ class rk_event_stepper {
       lam = multiplier_;
       lam_scale = lambda_scale_;
     } else {
-      r.status = ops_.classify(cur, width(wbase, cur.t), p_, I, lam, lam_scale, w);
+      r.status = classify(cur, width(wbase, cur.t), I, lam, lam_scale, w);
       if (!r.ok()) return r;
     }
-    impulse.setZero(ops_.contacts());
+    impulse.setZero(ops().contacts());
     rk_window last = last_window_;
     int windows = 0;
     for (;;) {
@@ -141,8 +143,8 @@ class rk_event_stepper {
       const Eigen::Index n_closed = I.count();
       auto&& idx = sized_.get(&sized_workspace::idx, n_closed);
       ops_type::indices(I, idx);
-      ops_.gap(cur.q, g);
-      ops_.local_velocity(cur.q, cur.v, U);
+      ops().gap(cur.q, g);
+      ops().local_velocity(cur.q, cur.v, U);
       level = g.cwiseMin(0.0);
       lam_eps = roundoff_floor(1.0) * lam_scale;
       E = (!I) && (g.array() <= 0.0) && (U.array() < 0.0);
@@ -163,7 +165,8 @@ class rk_event_stepper {
           lam.setZero();
           for (Eigen::Index k = 0; k < idx.size(); ++k) lam(idx(k)) = out.end.lambda(k);
           if constexpr (!Model::constraints_type::is_linear) {
-            r.status = ops_.project(cur.q, cur.v, idx, p_);
+            r.status = ops().project(cur.q, cur.v, idx, p_.projection_tolerance,
+                                   p_.projection_max_iterations);
             if (!r.ok()) return r;
           }
           if (out.has_end_acceleration) remember(cur, I, out.end);
@@ -184,7 +187,7 @@ class rk_event_stepper {
       impulse += P;
       last = rk_window{xa.t, t_b};
       cur = xb;
-      r.status = ops_.classify(cur, width(wbase, cur.t), p_, I, lam, lam_scale, w);
+      r.status = classify(cur, width(wbase, cur.t), I, lam, lam_scale, w);
       if (!r.ok()) return r;
       if (++windows >= p_.max_windows_per_step && cur.t < t_end) {
         // Event cap: the rest of the step in one Moreau step (order 1 there), reported.
@@ -194,7 +197,7 @@ class rk_event_stepper {
         ++w.moreau_fallbacks;
         impulse += P;
         cur = xb;
-        r.status = ops_.classify(cur, width(wbase, cur.t), p_, I, lam, lam_scale, w);
+        r.status = classify(cur, width(wbase, cur.t), I, lam, lam_scale, w);
         if (!r.ok()) return r;
         break;
       }
@@ -219,10 +222,10 @@ class rk_event_stepper {
   /// iteration matrix).
   void reset() {
     set_valid_ = false;
-    closed_.setConstant(ops_.contacts(), false);
-    multiplier_.setZero(ops_.contacts());
-    lambda_scale_.setZero(ops_.contacts());
-    impulse_.setZero(ops_.contacts());
+    closed_.setConstant(ops().contacts(), false);
+    multiplier_.setZero(ops().contacts());
+    lambda_scale_.setZero(ops().contacts());
+    impulse_.setZero(ops().contacts());
     last_window_ = rk_window{};
     for (cache_entry& e : cache_) e.valid = false;
     next_entry_ = 0;
@@ -235,11 +238,11 @@ class rk_event_stepper {
   rk_event_stepper& operator=(rk_event_stepper&&) noexcept = default;
 
  protected:
-  using ops_type = rk_model_ops<Model, Backend>;
-  using vec = typename ops_type::vec;
-  using lsub = typename ops_type::lsub;
+  using ops_type = model_operations<Model>;
+  using vec = typename ops_type::vector_type;
+  using lsub = typename ops_type::closed_vector;
   using index_list = typename ops_type::index_list;
-  using acceleration_type = rk_acceleration<ops_type>;
+  using acceleration_type = detail::rk_acceleration<ops_type>;
 
   /// One RK step of length τ from x on the closed contacts `idx` (`key` as a mask); `start` is
   /// the acceleration at x when the stage solver asked for it.
@@ -247,7 +250,7 @@ class rk_event_stepper {
                                        const state_type& x, const index_list& idx,
                                        const contact_mask& key, double tau,
                                        const acceleration_type* start,
-                                       rk_step_output<ops_type>& out, work_counters& w) = 0;
+                                       detail::rk_step_output<ops_type>& out, work_counters& w) = 0;
 
  private:
   static constexpr double eps = std::numeric_limits<double>::epsilon();
@@ -264,7 +267,7 @@ class rk_event_stepper {
     double t = 0.0;
     vec q, v;
     contact_mask key;
-    per_size<acceleration_type, ops_type::fixed_sizes> acc;  // for key's count of contacts
+    detail::per_size<acceleration_type, ops_type::fixed_sizes> acc;  // for key's count of contacts
   };
 
   /// The objects of a step (step), of an event's location (locate, run_probe) and of a window
@@ -278,23 +281,32 @@ class rk_event_stepper {
     contact_vector pred, Ua, U0, U1;         // a window's prediction, the location's U
     probe lo, hi, prev, trial;               // the location's bracket and secant
   };
+  /// The closing rule's (classify): gaps, normal velocities, the force, the free normal
+  /// accelerations, the scales, the candidates, M⁻¹G, W and the LCP's multipliers.
+  struct closing_workspace {
+    contact_vector g, U, a, scale, z;
+    vector_type F, MiF;
+    contact_mask candidate;
+    matrix<N, M> MiG;
+    matrix<M, M> W;
+  };
   /// Those sized by the closed set: its indices, the trial step and a location probe (their
   /// end multipliers).
   struct sized_workspace {
     index_list idx;
-    rk_step_output<ops_type> out, probe_out;
+    detail::rk_step_output<ops_type> out, probe_out;
   };
 
   // Run-time sizes: a step's vectors at their sizes, and those of each closed-set size
   // k = 0 … m (O(m·(n + m)) entries), so that later steps find them sized.
   void reserve() {
-    const Eigen::Index n = ops_.dofs();
-    const Eigen::Index m = ops_.contacts();
+    const Eigen::Index n = ops().dofs();
+    const Eigen::Index m = ops().contacts();
     const auto size_acceleration = [n](Eigen::Index k, acceleration_type& a) {
       a.a.resize(n);
       a.lambda.resize(k);
     };
-    const auto size_output = [&](Eigen::Index k, rk_step_output<ops_type>& o) {
+    const auto size_output = [&](Eigen::Index k, detail::rk_step_output<ops_type>& o) {
       o.q.resize(n);
       o.v.resize(n);
       size_acceleration(k, o.end);
@@ -309,6 +321,13 @@ class rk_event_stepper {
                               &s.level, &s.phi, &s.pred, &s.Ua, &s.U0, &s.U1}) {
       x->resize(m);
     }
+    closing_workspace& c = closing_ws_.kept();
+    for (contact_vector* x : {&c.g, &c.U, &c.a, &c.scale, &c.z}) x->resize(m);
+    c.F.resize(n);
+    c.MiF.resize(n);
+    c.candidate.resize(m);
+    c.MiG.resize(n, m);
+    c.W.resize(m, m);
     for (probe* p : {&s.lo, &s.hi, &s.prev, &s.trial}) {
       p->q.resize(n);
       p->v.resize(n);
@@ -329,13 +348,20 @@ class rk_event_stepper {
     last_v_.resize(n);
   }
 
+  // The settings of the windows' Moreau step, from p once p is validated (so that a bad value
+  // is reported under its name in rk_moreau_parameters).
+  static nonsmooth_step_parameters window_step(const rk_moreau_parameters& p) {
+    detail::validate(p);
+    return {p.window_theta, p.newton_tolerance, p.newton_max_iterations};
+  }
+
   void check_input(const state_type& x, double h) const {
-    require_positive("h", h);
-    require_size("q", x.q.size(), ops_.dofs());
-    require_size("v", x.v.size(), ops_.dofs());
-    require_finite("q", x.q);
-    require_finite("v", x.v);
-    require(std::isfinite(x.t), "t", x.t, "must be finite");
+    detail::require_positive("h", h);
+    detail::require_size("q", x.q.size(), ops().dofs());
+    detail::require_size("v", x.v.size(), ops().dofs());
+    detail::require_finite("q", x.q);
+    detail::require_finite("v", x.v);
+    detail::require(std::isfinite(x.t), "t", x.t, "must be finite");
   }
 
   // min(C h^(p+1), h), the window width's h-dependent part: a pow per step was a fifth of a
@@ -371,7 +397,7 @@ class rk_event_stepper {
     next_entry_ = 1 - next_entry_;
     e.valid = false;
     acceleration_type& acc = e.acc(idx.size());
-    if (!ops_.acceleration(t, q, v, idx, acc.a, acc.lambda, w)) {
+    if (!ops().acceleration(t, q, v, idx, acc.a, acc.lambda, w)) {
       return step_status::lcp_failed;
     }
     e.valid = true;
@@ -397,14 +423,14 @@ class rk_event_stepper {
   // One RK step of length τ from x on the closed set; with closed contacts, the end
   // multipliers are always produced (the detachment check needs them).
   step_status integrate(const state_type& x, const index_list& idx, const contact_mask& key,
-                        double tau, rk_step_output<ops_type>& out, work_counters& w) {
+                        double tau, detail::rk_step_output<ops_type>& out, work_counters& w) {
     const acceleration_type* start = nullptr;
     if (needs_start_acceleration_) {
       const step_status st = acceleration_at(x.t, x.q, x.v, idx, key, start, w);
       if (st != step_status::success) return st;
     }
     ++w.rk_steps;
-    const step_status st = integrate_stages(ops_, p_, x, idx, key, tau, start, out, w);
+    const step_status st = integrate_stages(ops(), p_, x, idx, key, tau, start, out, w);
     if (st != step_status::success) return st;
     if (idx.size() > 0 && !out.has_end_acceleration) {
       const acceleration_type* acc = nullptr;
@@ -421,10 +447,10 @@ class rk_event_stepper {
   // Event functions: g − level for open contacts (level = min(0, g at the sub-step's start),
   // so a contact that just bounced with a slightly negative gap starts at 0), λ + ε_λ for
   // closed ones. An event is a negative value.
-  void event_values(const rk_step_output<ops_type>& out, const index_list& idx,
+  void event_values(const detail::rk_step_output<ops_type>& out, const index_list& idx,
                     const contact_vector& level, const contact_vector& lam_eps,
                     contact_vector& phi) const {
-    ops_.gap(out.q, phi);
+    ops().gap(out.q, phi);
     phi -= level;
     for (Eigen::Index k = 0; k < idx.size(); ++k) {
       phi(idx(k)) = out.end.lambda(k) + lam_eps(idx(k));
@@ -455,10 +481,10 @@ class rk_event_stepper {
   // probes did not halve the bracket.
   step_status locate(const state_type& x0, const index_list& idx, const contact_mask& key,
                      const contact_vector& level, const contact_vector& lam0,
-                     const contact_vector& lam_eps, const rk_step_output<ops_type>& trial,
+                     const contact_vector& lam_eps, const detail::rk_step_output<ops_type>& trial,
                      const contact_vector& phi_end, double wk, state_type& xa, double& tau_lo,
                      double& tau_hi, contact_mask& E, work_counters& w) {
-    const Eigen::Index m = ops_.contacts();
+    const Eigen::Index m = ops().contacts();
     auto&& lo = ws_.get(&workspace::lo);
     auto&& hi = ws_.get(&workspace::hi);
     auto&& prev = ws_.get(&workspace::prev);
@@ -468,7 +494,7 @@ class rk_event_stepper {
     lo.tau = 0.0;
     lo.q = x0.q;
     lo.v = x0.v;
-    ops_.gap(x0.q, lo.phi);
+    ops().gap(x0.q, lo.phi);
     lo.phi -= level;
     for (Eigen::Index k = 0; k < idx.size(); ++k) lo.phi(idx(k)) = lam0(idx(k)) + lam_eps(idx(k));
     lo.phi = lo.phi.cwiseMax(0.0);
@@ -478,14 +504,14 @@ class rk_event_stepper {
     hi.v = trial.v;
     hi.phi = phi_end;
     hi.triggered = true;
-    ops_.local_velocity(x0.q, x0.v, U0);
-    ops_.local_velocity(trial.q, trial.v, U1);
+    ops().local_velocity(x0.q, x0.v, U0);
+    ops().local_velocity(trial.q, trial.v, U1);
     Eigen::Index tracked = -1;
     double r = std::numeric_limits<double>::infinity();
     for (Eigen::Index a = 0; a < m; ++a) {
       if (!(phi_end(a) < 0.0)) continue;
       const double est = key(a) ? hi.tau * lo.phi(a) / (lo.phi(a) - phi_end(a))
-                                : hermite_root(lo.phi(a), U0(a), phi_end(a), U1(a), hi.tau);
+                                : detail::hermite_root(lo.phi(a), U0(a), phi_end(a), U1(a), hi.tau);
       if (est < r || tracked < 0) {
         r = est;
         tracked = a;
@@ -560,6 +586,73 @@ class rk_event_stepper {
     return lo.tau + (hi.tau - lo.tau) * (lo.phi(k) / d);
   }
 
+  // The closing rule (see rk_moreau_parameters): sets `closed`, the multipliers `lambda` of the
+  // closed contacts (zero elsewhere) and their round-off scale, and projects `x` onto
+  // `g_I = 0, U_I = 0`. `w` is the critical window length.
+  step_status classify(state_type& x, double w, contact_mask& closed, contact_vector& lambda,
+                       contact_vector& lambda_scale, work_counters& work) {
+    const ops_type& ops = this->ops();
+    const Eigen::Index m = ops.contacts();
+    closed.setConstant(m, false);
+    lambda.setZero(m);
+    lambda_scale.setZero(m);
+    auto&& g = closing_ws_.get(&closing_workspace::g);
+    auto&& U = closing_ws_.get(&closing_workspace::U);
+    auto&& F = closing_ws_.get(&closing_workspace::F);
+    auto&& a = closing_ws_.get(&closing_workspace::a);
+    ops.gap(x.q, g);
+    const auto& G = ops.jacobian(x.q);
+    U.noalias() = G.transpose() * x.v;
+    ops.force(x.t, x.q, x.v, F, work);
+    auto&& MiF = closing_ws_.get(&closing_workspace::MiF);
+    MiF = ops.model().inertia().solve(x.q, F);
+    a.noalias() = G.transpose() * MiF;
+    if constexpr (!Model::constraints_type::is_linear) a += ops.curvature(x.q, x.v);
+    const double floor_u = roundoff_floor(std::max(1.0, x.v.template lpNorm<Eigen::Infinity>()));
+    const double floor_g = roundoff_floor(std::max(1.0, x.q.template lpNorm<Eigen::Infinity>()));
+    // The rule on contact k with the acceleration scale s (see rk_moreau_parameters).
+    const auto closable = [&](Eigen::Index k, double s) {
+      const double u = std::abs(U(k));
+      const double eps_u =
+          std::max(p_.closing_velocity_factor * w * s, std::sqrt(2.0 * s * floor_g)) + floor_u;
+      const double eps_g = p_.closing_gap_factor * w * (w * s + u) + floor_g;
+      return g(k) <= eps_g && u <= eps_u;
+    };
+    auto&& scale = closing_ws_.get(&closing_workspace::scale);
+    auto&& candidate = closing_ws_.get(&closing_workspace::candidate);
+    scale = a.cwiseAbs();
+    candidate.resize(m);
+    for (Eigen::Index k = 0; k < m; ++k) candidate(k) = closable(k, scale(k));
+    if (!candidate.any()) return step_status::success;
+    auto&& MiG = closing_ws_.get(&closing_workspace::MiG);
+    auto&& W = closing_ws_.get(&closing_workspace::W);
+    auto&& z = closing_ws_.get(&closing_workspace::z);
+    MiG = ops.model().inertia().solve(x.q, G);
+    W.noalias() = G.transpose() * MiG;
+    z.setZero(m);
+    // The candidates' multipliers act on the other contacts too (a ball resting on a resting
+    // ball has no free relative acceleration, only the one the lower contact's force gives it):
+    // each LCP raises the scales, which may admit more candidates; the set only grows, so at
+    // most m solves.
+    for (;;) {
+      if (!core_.closing_lcp(W, a, candidate, z, scale, work)) return step_status::lcp_failed;
+      bool grown = false;
+      for (Eigen::Index k = 0; k < m; ++k) {
+        if (!candidate(k) && closable(k, scale(k))) candidate(k) = grown = true;
+      }
+      if (!grown) break;
+    }
+    core_.keep_closing(candidate, z, scale, W, closed);
+    for (Eigen::Index k = 0; k < m; ++k) {
+      if (!closed(k)) continue;
+      lambda(k) = z(k);
+      lambda_scale(k) = scale(k) / W(k, k);
+    }
+    auto&& idx = sized_.get(&sized_workspace::idx, closed.count());
+    ops_type::indices(closed, idx);
+    return ops.project(x.q, x.v, idx, p_.projection_tolerance, p_.projection_max_iterations);
+  }
+
   // The Moreau step across [xa.t, t_b]: θ = window_theta, active = the forced set ∪ the
   // contacts the γ = 1 prediction g + h̄U ≤ 0 activates.
   step_status window(const state_type& xa, double t_b, const contact_mask& forced, state_type& xb,
@@ -568,17 +661,23 @@ class rk_event_stepper {
     auto&& pred = ws_.get(&workspace::pred);
     auto&& Ua = ws_.get(&workspace::Ua);
     auto&& active = ws_.get(&workspace::active);
-    ops_.gap(xa.q, pred);
-    ops_.local_velocity(xa.q, xa.v, Ua);
+    ops().gap(xa.q, pred);
+    ops().local_velocity(xa.q, xa.v, Ua);
     pred += hbar * Ua;
     active = forced || (pred.array() <= 0.0);
     ++w.critical_windows;
-    const step_status st = ops_.moreau_window(xa, hbar, p_.window_theta, active, p_, xb, P, w);
+    P.setZero(ops().contacts());  // (no warm start: a window's impulses are its own)
+    Ua = core_.model().impact_law().restitution().cwiseProduct(Ua);  // e = ρ∘U_a
+    step_result r;
+    core_.step(xa, hbar, active, Ua, xb, P, r);
+    w += r.work;
     xb.t = t_b;
-    return st;
+    return r.status;
   }
 
-  ops_type ops_;
+  const ops_type& ops() const noexcept { return core_.ops(); }
+
+  nonsmooth_step<Model, Backend> core_;
   rk_moreau_parameters p_;
   int order_;
   bool needs_start_acceleration_;
@@ -591,9 +690,9 @@ class rk_event_stepper {
   cache_entry cache_[2];
   int next_entry_ = 0;
   double wbase_h_ = std::numeric_limits<double>::quiet_NaN(), wbase_ = 0.0;
-  work_storage<workspace, ops_type::fixed_sizes> ws_;
-  sized_work_storage<sized_workspace, ops_type::fixed_sizes> sized_;
+  detail::work_storage<workspace, ops_type::fixed_sizes> ws_;
+  detail::work_storage<closing_workspace, ops_type::fixed_sizes> closing_ws_;
+  detail::sized_work_storage<sized_workspace, ops_type::fixed_sizes> sized_;
 };
 
-}  // namespace detail
 }  // namespace nsts
