@@ -36,8 +36,11 @@ TEST(NonsmoothStep, ZeroStepIsTheImpactLawAlone) {
   EXPECT_DOUBLE_EQ(xb.v(0), 1.0);
   EXPECT_DOUBLE_EQ(P(0), 3.0);  // m(v⁺ − v⁻), m = 1
   EXPECT_EQ(r.work.force_evaluations, 0);
+  EXPECT_EQ(r.work.newton_iterations, 0);
   EXPECT_EQ(r.work.lcp_solves, 1);
   EXPECT_EQ(r.active_contacts, 1);
+  expect_invalid([&] { step.step(xa, -1e-3, active, e, xb, P, r); }, "h = -0.001");
+  expect_invalid([&] { step.step(xa, NAN, active, e, xb, P, r); }, "h = nan");
 }
 
 TEST(NonsmoothStep, NewtonSolvesTheThetaMethodOnThePendulum) {

@@ -124,13 +124,15 @@ class nonsmooth_step {
   const nonsmooth_step_parameters& parameters() const noexcept { return p_; }
 
   /// The step above: writes x_b (t_b = t_a + h), the impulses P (zero off `active`) and r
-  /// (status, active_contacts; the work is added to r.work). h ≥ 0 (not checked here).
+  /// (status, active_contacts; the work is added to r.work). Throws nsts::invalid_argument on
+  /// h < 0 or NaN; the state's sizes and finiteness are the caller's to check.
   void step(const state_type& xa, double h, const contact_mask& active, const contact_vector& e,
             state_type& xb, contact_vector& P, step_result& r) const {
     work_counters& work = r.work;
     const double th = p_.theta;
     const double t_theta = xa.t + th * h;
     if (!(h > 0.0)) {
+      detail::require(h == 0.0, "h", h, "must be >= 0");
       impact(xa, active, e, xb, P, r);
       return;
     }
@@ -204,7 +206,6 @@ class nonsmooth_step {
   /// The impact law alone (h = 0): v_b = v_a + M⁻¹G P at q_a, one LCP, no force evaluation.
   void impact(const state_type& xa, const contact_mask& active, const contact_vector& e,
               state_type& xb, contact_vector& P, step_result& r) const {
-    ++r.work.newton_iterations;
     r.active_contacts = 0;
     xb.t = xa.t;
     xb.q = xa.q;
